@@ -12,6 +12,9 @@ The loop is a pure function of its state and inputs, so the coach can add its st
 Laws (``Loop.law``, with ``Loop.gains``): ``"skyhook"`` (c_sky), ``"on_off_skyhook"`` (f_on), ``"groundhook"`` (c_gnd), ``"on_off_groundhook"`` (f_on),
 ``"modified_skyhook"`` (c_sky, alpha), ``"hybrid"`` (gain, alpha), ``"clipped_optimal"`` (none), ``"constant"``
 (current: an open-loop constant input, the seeds' passive "on" cases), ``"off"`` (zero input: passive-soft).
+Any closed-loop law also takes an optional ``i_min`` (A): the least current the healthy loop commands, so that the
+actuator never falls below the force of that current (a damping floor for the bogie's motions that the law, written
+for the carbody, does not see; a fault still drops the current to the fault's).
 
 Faults (``Loop.fault``): ``"zero_current"`` (failed, coil unpowered), ``"stuck"`` (input held at ``fault_current``),
 ``"disconnected"`` (no force at all, e.g. a broken mounting).
@@ -107,7 +110,10 @@ def command(state, inputs, loop: Loop, *, ops=NUMPY):
         return 0.0 * inputs[4]
     v_c, v_b = _estimates(state, inputs, loop)
     force = demanded_force(loop, v_c, v_b, inputs[5], ops=ops)
-    return loop.actuator.command_for(force, state[2:], inputs[4], v_c - v_b, ops=ops)
+    current = loop.actuator.command_for(force, state[2:], inputs[4], v_c - v_b, ops=ops)
+    if "i_min" in loop.gains:  # a healthy loop never commands less than its minimum current (a floor of damping)
+        current = ops.fmax(current, loop.gains["i_min"])
+    return current
 
 
 def loop_state_derivative(state, inputs, loop: Loop, *, ops=NUMPY) -> list:

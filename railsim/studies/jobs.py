@@ -10,6 +10,9 @@ Job keys (all optional but ``study``):
 * vehicle parameters: ``vehicle`` (file, default the shipped coach), ``without`` (element groups removed, e.g.
   ``"yaw_damper"``; several separated by ``+``), ``inclination`` (rail inclination, e.g. 0.025 for 1:40),
   ``scale.<group>`` (a factor on that element group's stiffnesses, damping and force tables);
+* control settings: ``gain.<vertical|lateral>.<name>`` (a gain of the law's loops in that direction, SI units, e.g.
+  ``gain.lateral.i_min`` = 0.2 A, the loops' minimum current, or ``gain.lateral.alpha`` for the hybrid law), over
+  the law's defaults (railsim.sim.semi_active.default_gains);
 * ``perturbation_mm`` (hunting: every wheelset's lateral displacement at t = 0, mm).
 
 The row repeats the job's keys and adds ``status`` (``complete`` / ``stopped``), ``reason`` and the results:
@@ -39,9 +42,15 @@ KEYS = ("study", "speed_kmh", "duration", "seed", "control", "c_sky_vert", "c_sk
 
 def check_job(job: dict) -> dict:
     """The job with its study checked; an unknown key or study is an InputError naming it."""
-    unknown = [k for k in job if k not in KEYS and not str(k).startswith("scale.")]
+    unknown = [k for k in job if k not in KEYS and not str(k).startswith(("scale.", "gain."))]
     if unknown:
-        raise InputError(f"unknown job keys {unknown}; expected some of {', '.join(KEYS)} or scale.<group>", key=unknown[0])
+        raise InputError(f"unknown job keys {unknown}; expected some of {', '.join(KEYS)}, scale.<group> or gain.<direction>.<name>", key=unknown[0])
+    for key in [k for k in job if str(k).startswith("gain.")]:
+        parts, value = str(key).split("."), job[key]
+        if len(parts) != 3 or parts[1] not in ("vertical", "lateral") or not parts[2]:
+            raise InputError("expected gain.vertical.<name> or gain.lateral.<name>", key=key)
+        if not (isinstance(value, (int, float)) and not isinstance(value, bool) and math.isfinite(value)):
+            raise InputError(f"expected a finite number (SI units), got {value!r}", key=key)
     if job.get("study") not in STUDIES:
         raise InputError(f"expected one of {', '.join(STUDIES)}, got {job.get('study')!r}", key="study")
     for key, what in (("speed_kmh", "a speed in km/h"), ("duration", "a simulated time in s"),
@@ -98,12 +107,21 @@ def job_vehicle(job: dict):
 
 
 def _gains(job: dict) -> dict | None:
-    if job.get("c_sky_vert") is None and job.get("c_sky_lat") is None:
+    """The loops' gains per direction: the law's defaults with ``c_sky_*`` and ``gain.*`` applied (None: all default)."""
+    settings = {k: float(v) for k, v in job.items() if str(k).startswith("gain.")}
+    if job.get("c_sky_vert") is None and job.get("c_sky_lat") is None and not settings:
         return None
-    from railsim.sim.semi_active import CALIBRATED
+    from railsim.sim.semi_active import CALIBRATED, default_gains
 
-    return {"vertical": {"c_sky": float(job.get("c_sky_vert") or CALIBRATED["vertical"])},
-            "lateral": {"c_sky": float(job.get("c_sky_lat") or CALIBRATED["lateral"])}}
+    law = job.get("control") or "passive"
+    gains = {d: dict(default_gains(law, d)) for d in ("vertical", "lateral")}
+    if job.get("c_sky_vert") is not None or job.get("c_sky_lat") is not None:
+        gains["vertical"]["c_sky"] = float(job.get("c_sky_vert") or CALIBRATED["vertical"])
+        gains["lateral"]["c_sky"] = float(job.get("c_sky_lat") or CALIBRATED["lateral"])
+    for key, value in settings.items():
+        _, direction, name = key.split(".")
+        gains[direction][name] = value
+    return gains
 
 
 def run_job(job: dict) -> dict:
