@@ -43,6 +43,18 @@ def test_non_dissipative_demand_gives_zero_current():
     assert command([0, 0, 1.0], [0, 0, 0.05, 0.1, 0.0, 0.0], loop) == 0.0
 
 
+def test_minimum_current_is_a_floor_of_the_healthy_loop_only():
+    """gain i_min: where the law wants no force (v_c v < 0) the loop still commands i_min; where the inverse asks more,
+    the inverse's current; a zero-current fault still drops to 0 (the floor is the controller's, not the coil's)."""
+    gains = {"c_sky": 200_000.0, "i_min": 0.3}
+    assert command([0, 0, 1.0], [0, 0, 0.05, 0.1, 0.0, 0.0], Loop(MR, estimator="ideal", gains=gains)) == 0.3
+    v = INPUTS[2] - INPUTS[3]
+    wanted = mr_current(200_000.0 * 0.05, v, MR.model)
+    assert wanted > 0.3
+    assert command([0, 0, 0.7], INPUTS, Loop(MR, estimator="ideal", gains=gains)) == pytest.approx(wanted)
+    assert command([0, 0, 0.7], INPUTS, Loop(MR, estimator="ideal", gains=gains, fault="zero_current")) == 0.0
+
+
 def test_faults():
     """Seed 003 sec. 6 / issue 5: an actuator failed at zero current, stuck at a current, or disconnected."""
     state = [0.0, 0.0, 1.5]

@@ -61,3 +61,17 @@ def test_parquet_without_pyarrow_is_a_clear_error(tmp_path):
             write_table([{"a": 1.0}], tmp_path / "t.parquet")
     else:
         pytest.skip("pyarrow is installed")
+
+
+def test_gain_keys_set_the_loops_gains_and_bad_ones_name_the_key():
+    """gain.<direction>.<name> over the law's defaults; a wrong direction or a non-number is refused by name."""
+    from railsim.errors import InputError
+    from railsim.studies.jobs import _gains, check_job
+
+    gains = _gains({"study": "hunting", "control": "hybrid", "gain.lateral.alpha": 0.25, "gain.lateral.i_min": 0.3})
+    assert gains["lateral"]["alpha"] == 0.25 and gains["lateral"]["i_min"] == 0.3 and "gain" in gains["lateral"]
+    assert "i_min" not in gains["vertical"]
+    with pytest.raises(InputError, match="gain.sideways.i_min"):
+        check_job({"study": "hunting", "gain.sideways.i_min": 0.3})
+    with pytest.raises(InputError, match="gain.lateral.i_min"):
+        check_job({"study": "hunting", "gain.lateral.i_min": "much"})
