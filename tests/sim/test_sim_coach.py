@@ -76,17 +76,21 @@ def test_carbody_bounce_and_pitch_against_hand_calculation(coach):
     carbody's centre of gravity, with the bogies' mass neglected.  Tolerance 5 %: the hand calculation ignores the
     dampers' series stiffness, the primary dampers and the axlebox masses."""
     vehicle, eq, _, _ = coach
-    modes = {m.name: m for m in vehicle_modes(vehicle, eq, SPEED)}
+    every = vehicle_modes(vehicle, eq, SPEED)
+    modes = {m.name: m for m in every}
     bounce = _two_mass_lower_frequency(M_CARBODY, 4 * K_AIR, 2 * M_BOGIE, 8 * K_PRIM)
     per_bogie = 1.0 / (1.0 / (2 * K_AIR) + 1.0 / (4 * K_PRIM))
     k_pitch = per_bogie * ((HALF_PIVOT + CG_X) ** 2 + (HALF_PIVOT - CG_X) ** 2)
     pitch = np.sqrt(k_pitch / IYY_CARBODY) / (2 * np.pi)
     assert modes["carbody_bounce"].frequency_hz == pytest.approx(bounce, rel=0.05)
     assert modes["carbody_pitch"].frequency_hz == pytest.approx(pitch, rel=0.05)
-    # The vertical modes are damped.  (The lateral ones are not all: on the seed's nominal S1002/60E1 1:20, conicity
-    # ~0.01, a carbody sway mode is unstable from ~134 km/h: benchmarks/critical_speed_results.md.)
+    # The vertical modes are well damped, and every mode is damped at the service speed: a coach admitted for
+    # 250 km/h must be stable up to 1.1 x 250 km/h (EN 14363); railsim's first crossing on the seed's nominal
+    # S1002/60E1 1:20 is 432 km/h (benchmarks/critical_speed_notes.md; with the arm pivots 16 mm above the axle,
+    # benchmarks/variants/coach_arm_16mm_above_axle.toml, a carbody sway was unstable from 134 km/h).
     for name in ("carbody_bounce", "carbody_pitch"):
         assert modes[name].damping_ratio > 0.05, name
+    assert min(m.damping_ratio for m in every) > 0.0
 
 
 def _straight(length=3000.0, defects=()):
