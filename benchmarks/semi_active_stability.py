@@ -46,6 +46,12 @@ CONFIGS = {
     "skyhook + groundhook (lateral hybrid)": ({"control": "hybrid", "gain.vertical.gain": 50e3, "gain.vertical.alpha": 1.0,
                                                "gain.lateral.gain": 400e3, "gain.lateral.alpha": 0.5},
                                               "vertical skyhook 50 kN s/m; lateral 200 kN s/m on the carbody's and 200 kN s/m on the bogie's absolute velocity"),
+    **{f"skyhook + groundhook {g} kN s/m (lateral)": ({**SKY, "gain.lateral.c_gnd": g * 1e3},
+                                                     f"lateral loops: 200 kN s/m on the carbody's and {g} kN s/m on the bogie's absolute velocity")
+       for g in (25, 50, 100)},
+    "skyhook + groundhook 50 kN s/m (lateral), off-state of Spencer 1997's damper": (
+        {**SKY, "gain.lateral.c_gnd": 50e3, "vehicle": V + "coach_offstate_spencer1997.toml"},
+        "the groundhook term with the published off-state force (27 %)"),
     "skyhook, passive lateral damper 30 % in parallel": ({**SKY, "vehicle": V + "coach_parallel_lateral_30.toml"},
                                                         "30 % of the passive lateral damper kept beside each lateral actuator"),
     "skyhook, passive lateral damper 50 % in parallel": ({**SKY, "vehicle": V + "coach_parallel_lateral_50.toml"},

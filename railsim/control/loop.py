@@ -12,7 +12,9 @@ The loop is a pure function of its state and inputs, so the coach can add its st
 Laws (``Loop.law``, with ``Loop.gains``): ``"skyhook"`` (c_sky), ``"on_off_skyhook"`` (f_on), ``"groundhook"`` (c_gnd), ``"on_off_groundhook"`` (f_on),
 ``"modified_skyhook"`` (c_sky, alpha), ``"hybrid"`` (gain, alpha), ``"clipped_optimal"`` (none), ``"constant"``
 (current: an open-loop constant input, the seeds' passive "on" cases), ``"off"`` (zero input: passive-soft).
-Any closed-loop law also takes an optional ``i_min`` (A): the least current the healthy loop commands, so that the
+The skyhook law takes an optional ``c_gnd`` (N s/m): a groundhook term on the bogie end's absolute velocity added
+to the skyhook force (Valasek 1997's hybrid with separate gains), the bogie's damping that a carbody-only skyhook
+gives up while the bogie hunts.  Any closed-loop law also takes an optional ``i_min`` (A): the least current the healthy loop commands, so that the
 actuator never falls below the force of that current (a damping floor for the bogie's motions that the law, written
 for the carbody, does not see; a fault still drops the current to the fault's).
 
@@ -82,7 +84,10 @@ def demanded_force(loop: Loop, v_c, v_b, demand, *, ops=NUMPY):
     """The law's admissible resistance-force demand (N) from the (estimated) end velocities."""
     g = loop.gains
     if loop.law == "skyhook":
-        return laws.skyhook(v_c, v_b, g["c_sky"], ops=ops)
+        force = laws.skyhook(v_c, v_b, g["c_sky"], ops=ops)
+        if "c_gnd" in g:  # a groundhook term on the bogie end (each term admissible alone, so their sum is too)
+            force = force + laws.groundhook(v_c, v_b, g["c_gnd"], ops=ops)
+        return force
     if loop.law == "on_off_skyhook":
         return laws.on_off_skyhook(v_c, v_b, g["f_on"], ops=ops)
     if loop.law == "groundhook":

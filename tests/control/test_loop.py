@@ -55,6 +55,20 @@ def test_minimum_current_is_a_floor_of_the_healthy_loop_only():
     assert command([0, 0, 0.7], INPUTS, Loop(MR, estimator="ideal", gains=gains, fault="zero_current")) == 0.0
 
 
+def test_skyhook_with_groundhook_term_adds_the_admissible_groundhook_force():
+    """gain c_gnd: F = C_sky v_c + C_gnd (-v_b), each where it dissipates (seed 002 sec. 2.5.3's hybrid with alpha
+    = C_sky / (C_sky + C_gnd)); here v_c = 0.05, v_b = -0.02, v = 0.07: both terms admissible."""
+    from railsim.control.laws import hybrid
+
+    loop = Loop(MR, estimator="ideal", gains={"c_sky": 200_000.0, "c_gnd": 50_000.0})
+    v_c, v_b = INPUTS[2], INPUTS[3]
+    from railsim.control.loop import demanded_force
+
+    assert demanded_force(loop, v_c, v_b, 0.0) == pytest.approx(200_000.0 * 0.05 + 50_000.0 * 0.02)
+    assert demanded_force(loop, v_c, v_b, 0.0) == pytest.approx(hybrid(v_c, v_b, 250_000.0, 0.8))
+    assert demanded_force(loop, 0.05, 0.1, 0.0) == pytest.approx(hybrid(0.05, 0.1, 250_000.0, 0.8))  # sky off, gnd on
+
+
 def test_faults():
     """Seed 003 sec. 6 / issue 5: an actuator failed at zero current, stuck at a current, or disconnected."""
     state = [0.0, 0.0, 1.5]
