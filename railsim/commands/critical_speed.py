@@ -93,6 +93,8 @@ def critical_speed_command(
     elif summary["linear_note"]:
         line += f" ({summary['linear_note']})"
     typer.echo(line)
+    if summary["linear_kind"] and summary["linear_note"]:
+        typer.echo(f"  {summary['linear_note']}")
     for m in summary["linear_near"] or []:
         typer.echo(f"  also unstable at {m['speed_kmh']:.0f} km/h: {m['name']} ({m['kind']}, {m['frequency_hz']:.2f} Hz, "
                    f"damping ratio {m['damping_ratio']:.3f})")

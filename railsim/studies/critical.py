@@ -38,7 +38,7 @@ def critical_speed_study(job: dict, linear_speeds_kmh, nonlinear_speeds_kmh, *, 
     * ``hunting_linear_kmh``, ``hunting_frequency_hz``: the hunting-only crossing (wheelset share >= 0.2), the
       figure of earlier versions;
     * ``linear_modes``: the least-stable mode at each scanned speed {speed_kmh, kind, name, real, frequency_hz,
-      damping_ratio, wheelset_share}; ``linear_note``: why there is no linear value, or "";
+      damping_ratio, wheelset_share}; ``linear_note``: why there is no linear value, what it means (a semi-active coach's is the current-off bound), or "";
     * ``nonlinear_kmh`` (runs read by their peak trend, railsim.stability.nonlinear), ``nonlinear_runs``: per run
       {speed_kmh, verdict, log_decrement, amplitude_mm, sustained, describe}, and ``runs``: the sweep rows.
 
@@ -54,11 +54,15 @@ def critical_speed_study(job: dict, linear_speeds_kmh, nonlinear_speeds_kmh, *, 
     def stage(offset):
         return (lambda done, _: progress(offset + min(done, _), total)) if progress else None
 
-    note = ""
+    # A semi-active coach linearises with every MR actuator at zero current (railsim.stability.linear): its linear
+    # figure is that of the coach whose semi-active system has failed, not of the loops acting.
+    note = "" if (job.get("control") or "passive") == "passive" else (
+        "semi-active: the linear value is the current-off bound (every MR actuator at zero current, i.e. a failed "
+        "semi-active system); the nonlinear runs see the loops acting")
     try:
         lin = linear_study(job, linear_speeds_kmh, progress=stage(0))
     except SimulationError as exc:  # unstable at the lowest scanned speed: no crossing inside the scan
-        lin, note = LinearCritical(None, None, (), ()), str(exc)
+        lin, note = LinearCritical(None, None, (), ()), "; ".join(n for n in (str(exc), note) if n)
     jobs = expand({**job, "study": "hunting"}, {"speed_kmh": [float(v) for v in nonlinear_speeds_kmh]})
     rows = run_sweep(jobs, scheduler=scheduler, workers=workers, progress=stage(n_linear)) if jobs else []
 
