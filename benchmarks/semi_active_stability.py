@@ -52,6 +52,18 @@ CONFIGS = {
     "skyhook + groundhook 50 kN s/m (lateral), off-state of Spencer 1997's damper": (
         {**SKY, "gain.lateral.c_gnd": 50e3, "vehicle": V + "coach_offstate_spencer1997.toml"},
         "the groundhook term with the published off-state force (27 %)"),
+    "skyhook, lateral minimum current 0.8 A": ({**SKY, "gain.lateral.i_min": 0.8},
+                                               "the lateral loops never command less than 0.8 A (2.31 kN floor)"),
+    "skyhook, passive lateral damper 30 % in parallel, lateral minimum current 0.8 A": (
+        {**SKY, "gain.lateral.i_min": 0.8, "vehicle": V + "coach_parallel_lateral_30.toml"},
+        "a fail-safe passive share and the current floor"),
+    "skyhook, lateral minimum current 1.0 A": ({**SKY, "gain.lateral.i_min": 1.0},
+                                               "the lateral loops never command less than 1.0 A (2.89 kN floor)"),
+    "skyhook + groundhook 50 kN s/m, lateral minimum current 0.6 A": (
+        {**SKY, "gain.lateral.c_gnd": 50e3, "gain.lateral.i_min": 0.6}, "both floors of the bogie's damping together"),
+    "skyhook, passive lateral damper 30 % in parallel, lateral minimum current 0.6 A": (
+        {**SKY, "gain.lateral.i_min": 0.6, "vehicle": V + "coach_parallel_lateral_30.toml"},
+        "a fail-safe passive share and the current floor"),
     "skyhook, passive lateral damper 30 % in parallel": ({**SKY, "vehicle": V + "coach_parallel_lateral_30.toml"},
                                                         "30 % of the passive lateral damper kept beside each lateral actuator"),
     "skyhook, passive lateral damper 50 % in parallel": ({**SKY, "vehicle": V + "coach_parallel_lateral_50.toml"},

@@ -533,7 +533,8 @@ def _measurement_points(root: Section, bodies: list[Body]) -> tuple[dict, dict]:
 def _semi_active(sec: Section, elements: list[Element]) -> dict:
     """The ``[semi_active]`` table, checked here so that a bad one is refused when the file is loaded, not when a
     semi-active run starts (railsim.sim.semi_active reads the same keys)."""
-    sec.only(("actuator_file", "model", "estimator", "corner", "vertical", "lateral"))
+    sec.only(("actuator_file", "model", "estimator", "corner", "vertical", "lateral", "vertical_passive_share",
+              "lateral_passive_share"))
     actuator = Path(sec.file).parent / sec.string("actuator_file")
     if not actuator.is_file():
         raise InputError(f"actuator file {actuator} not found", file=sec.file, key="semi_active.actuator_file")
@@ -556,6 +557,9 @@ def _semi_active(sec: Section, elements: list[Element]) -> dict:
         "estimator": sec.string("estimator", default="leaky", choices=("leaky", "ideal")),
         # railsim's bound, far above sense: the leaky integrator's corner must lie below the carbody modes (~1 Hz).
         "corner": sec.quantity("corner", "Hz", positive=True, default=0.2, maximum=10.0),
+        # The share of each replaced passive damper kept beside its actuator (0: replaced outright, 1: kept whole).
+        "passive_share": {d: sec.quantity(f"{d}_passive_share", "", default=0.0, nonnegative=True, maximum=1.0)
+                          for d in ("vertical", "lateral")},
         **lists,
     }
 

@@ -140,6 +140,32 @@ def loops_for(vehicle, control: Control) -> dict[str, Loop]:
     return loops
 
 
+def with_passive_share(vehicle, control: Control):
+    """The vehicle as it runs under ``control``: with a semi-active law, each replaced damper whose direction has a
+    ``[semi_active] <direction>_passive_share`` s > 0 keeps a passive damper beside its actuator, element
+    ``NAME_passive`` (group ``passive_share``) between the same points with the same series stiffness and s times
+    its force table (a fail-safe share: what damps when the actuators fail at zero current).  Passive runs, and
+    vehicles without a share, get the vehicle itself."""
+    import dataclasses
+
+    spec = getattr(vehicle, "semi_active", None) or {}
+    shares = spec.get("passive_share", {})
+    if not control.active or not any(shares.get(d, 0.0) > 0 for d in ("vertical", "lateral")):
+        return vehicle
+    from railsim.model.pinocchio_model import build_model
+
+    extra = []
+    for name, direction in semi_active_dampers(vehicle).items():
+        share = shares.get(direction, 0.0)
+        if share > 0:
+            el = next(e for e in vehicle.elements if e.name == name)
+            params = {**el.params, "force": [share * f for f in el.params["force"]]}
+            extra.append(dataclasses.replace(el, name=f"{name}_passive", group="passive_share", params=params))
+    out = dataclasses.replace(vehicle, elements=list(vehicle.elements) + extra)
+    out.model = build_model(out)
+    return out
+
+
 def semi_active_dampers(vehicle) -> dict[str, str]:
     """The dampers that the vehicle file's ``[semi_active]`` replaces by MR actuators: name -> "vertical" or
     "lateral" (empty for a vehicle without the table)."""

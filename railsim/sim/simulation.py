@@ -26,7 +26,7 @@ from railsim.sim.compiled import build_stepper
 from railsim.sim.equations import build_equations, vehicle_luts
 from railsim.sim.inputs import record as input_record
 from railsim.sim.result import Result, ResultWriter
-from railsim.sim.semi_active import loops_for
+from railsim.sim.semi_active import loops_for, with_passive_share
 from railsim.sim.static import settle
 
 
@@ -92,12 +92,13 @@ class Simulation:
     (railsim.track.load_track) as the scenario says (SI units: speed m/s, duration s); returns the Result."""
 
     def __init__(self, vehicle, track, scenario: Scenario):
+        self.control = scenario.control_spec()
+        vehicle = with_passive_share(vehicle, self.control)  # a semi-active coach's fail-safe passive dampers
         self.vehicle = vehicle
         self.track = track
         self.scenario = scenario
         self.luts = vehicle_luts(vehicle)
         self.lut = self.luts[next(iter(self.luts))]
-        self.control = scenario.control_spec()
         self.loops = loops_for(vehicle, self.control)
         self.sensors = _check_sensors(scenario.sensors)
         self.central = None
