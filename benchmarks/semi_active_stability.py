@@ -29,7 +29,9 @@ RESULTS = HERE / "semi_active_stability_results.md"
 
 LINEAR_KMH = [100.0 + 25.0 * k for k in range(37)]  # 100-1000 km/h every 25
 NONLINEAR_KMH = {"1:20": [300.0, 400.0, 500.0, 600.0], "1:40": [350.0, 400.0, 450.0, 500.0, 600.0]}
-SKY = {"control": "skyhook", "c_sky_vert": 50e3, "c_sky_lat": 200e3}
+#: The skyhook coach without the default's floors (no minimum current, no passive share): each configuration adds one.
+SKY = {"control": "skyhook", "c_sky_vert": 50e3, "c_sky_lat": 200e3, "gain.lateral.i_min": 0.0,
+       "vehicle": V + "coach_no_passive_share.toml"}
 
 #: name -> (job keys, what it is).  Gains: railsim.sim.semi_active.CALIBRATED (50 / 200 kN s/m) unless said.
 CONFIGS = {
@@ -43,7 +45,7 @@ CONFIGS = {
                                                "the lateral loops never command less than 0.3 A (867 N friction-like floor)"),
     "skyhook, lateral minimum current 0.6 A": ({**SKY, "gain.lateral.i_min": 0.6},
                                                "the lateral loops never command less than 0.6 A (1.73 kN floor)"),
-    "skyhook + groundhook (lateral hybrid)": ({"control": "hybrid", "gain.vertical.gain": 50e3, "gain.vertical.alpha": 1.0,
+    "skyhook + groundhook (lateral hybrid)": ({"control": "hybrid", "vehicle": V + "coach_no_passive_share.toml", "gain.vertical.gain": 50e3, "gain.vertical.alpha": 1.0,
                                                "gain.lateral.gain": 400e3, "gain.lateral.alpha": 0.5},
                                               "vertical skyhook 50 kN s/m; lateral 200 kN s/m on the carbody's and 200 kN s/m on the bogie's absolute velocity"),
     **{f"skyhook + groundhook {g} kN s/m (lateral)": ({**SKY, "gain.lateral.c_gnd": g * 1e3},
@@ -69,6 +71,10 @@ CONFIGS = {
     "skyhook, passive lateral damper 50 % in parallel": ({**SKY, "vehicle": V + "coach_parallel_lateral_50.toml"},
                                                         "50 % of the passive lateral damper kept beside each lateral actuator"),
 }
+#: The default semi-active configuration (models/v250_coach.toml's passive share, railsim.sim.semi_active's gains
+#: and minimum current), run as a user runs it: `--control skyhook` and nothing else.
+CONFIGS["default semi-active: skyhook, lateral 0.6 A floor, 30 % passive share"] = (
+    {"control": "skyhook"}, "railsim's default since 2026-12-20 (models/v250_coach.toml, railsim.sim.semi_active)")
 RAILS = {"1:20": {}, "1:40": {"inclination": 1 / 40}}
 
 
@@ -208,10 +214,12 @@ def main() -> None:
         data["header"] = (f"Recorded {datetime.date.today()} on {os.cpu_count()} cores, {platform.processor() or platform.machine()}, "
                           f"Python {platform.python_version()}, by `python benchmarks/semi_active_stability.py` on models/v250_coach.toml "
                           "(swing-arm pivots at axle height).  Linear: first crossing of any mode, scan 100-1000 km/h every 25 "
-                          "then refined; the MR actuators at their floor (zero current or the minimum current; the loops' "
-                          "switching is not linear).  Nonlinear: 10-s runs from 6 mm at the listed speeds plus two bisection "
+                          "then refined; the MR actuators at zero current (the linearisation does not see the loops, whose "
+                          "switching is off at rest, nor their minimum current: the value is that of the coach whose "
+                          "semi-active system has failed), any passive share included.  Nonlinear: 10-s runs from 6 mm at the listed speeds plus two bisection "
                           "runs, each read by its peak trend; a value is the lowest speed from which every run sustains or grows.  "
-                          "Comfort: the comfort test, 303 s at 250 km/h, seed 003's track (tracks/comfort_test.toml).")
+                          "Comfort: the comfort test, 303 s at 250 km/h, seed 003's track (tracks/comfort_test.toml).  "
+                          "What the numbers say: benchmarks/semi_active_stability_notes.md.")
         save(data)
         RESULTS.write_text(table(data))
         print(RESULTS.read_text())

@@ -23,7 +23,7 @@ UNITS = {
     "tau_on": "s", "tau_off": "s", "corner_hz": "Hz", "c_imr": "N/A", "c_d": "N s/m", "v_s": "m/s",
     "k_0": "N/m", "f_0": "N", "d": "s/m", "n": "1",
     # control gains (railsim.control.loop)
-    "c_sky": "N s/m", "c_gnd": "N s/m", "f_on": "N", "alpha": "1", "gain": "N s/m", "current": "A",
+    "c_sky": "N s/m", "c_gnd": "N s/m", "f_on": "N", "alpha": "1", "gain": "N s/m", "current": "A", "i_min": "A",
     # lateral ride test (railsim.scenarios.lateral_ride)
     "peak": "m/s^2", "peak_position": "m", "peak_change": "%", "covered_distance": "m",
     "rate": "1/s", "frequency": "Hz", "damping_ratio": "1", "log_decrement": "1", "halving_distance": "m",

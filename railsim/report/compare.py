@@ -17,7 +17,7 @@ SEED_CLAIM = ("seed 003 sec. 6 reports improvements of about 20-40 % (a_r and N_
               "on its comfort test with its own hand-tuned gains (Table 4: C_sky_vert = 200 kN s/m, "
               "C_sky_lat = 50 kN s/m), not necessarily the gains of this comparison")
 GAIN_UNITS = {"c_sky": (1e3, "kN s/m"), "c_gnd": (1e3, "kN s/m"), "gain": (1e3, "kN s/m"), "f_on": (1e3, "kN"),
-              "current": (1.0, "A"), "alpha": (1.0, "")}
+              "current": (1.0, "A"), "alpha": (1.0, ""), "i_min": (1.0, "A")}
 SAME = ("scenario", "speed", "seed", "track", "vehicle", "duration", "dt", "output_rate")  # must match between runs
 
 

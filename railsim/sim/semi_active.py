@@ -23,14 +23,16 @@ from railsim.errors import InputError
 
 #: N s/m: railsim's documented skyhook damping rates for the coach.  Seed 003 tuned its gains by hand (Table 4:
 #: C_sky_vert = 200 000, C_sky_lat = 50 000 N s/m, railsim.control.laws).  On railsim's comfort test with the rebuilt
-#: coach (models/v250_coach.toml) the gain grid of benchmarks/gain_calibration_results.md (7 pairs, 300-s EN 12299
-#: runs, damper stroke <= 20 mm, force <= 10 kN) puts the best pair at 50 000 / 200 000: mean N_MV 0.680 against the
-#: passive 0.962 (N_MV -35 / -25 / -27 % and a_zp95 -30 / -28 / -24 % at the three floor points), 19.0 mm of stroke;
-#: the earlier pair 50 000 / 100 000 (best before the rebuild) needs 22.0 mm.  Table 4's pair gives N_r -19 / -8 / -7 %
-#: and a_r +1 / -1 / -3 % (railsim's actuator: 10 kN at I_max and 0.25 m/s; benchmarks/skyhook_calibration_results.md).
-#: The optimum is tied to the rebuilt coach's unstable 0.45-Hz carbody sway on the 1:20 contact
-#: (benchmarks/critical_speed_notes.md), which the stronger lateral loop holds better: recalibrate if that changes.
+#: coach the gain grid of benchmarks/gain_calibration_results.md (300-s EN 12299 runs, damper stroke <= 20 mm, force
+#: <= 10 kN) puts the best pair at 50 000 / 200 000 N s/m; Table 4's pair gives less (N_r -19 / -8 / -7 %).
 CALIBRATED = {"vertical": 50_000.0, "lateral": 200_000.0}
+#: A: the least current the healthy loops command (railsim.control.loop, gain ``i_min``).  The skyhook law acts on
+#: the carbody's velocity and leaves the bogie undamped while it hunts: on 1:40 rails the coach's subcritical tread
+#: cycle (7-8 Hz) then starts at 387.5 km/h against the passive coach's 450.  A lateral floor of 0.6 A (1.7 kN from
+#: the MR term, seed 003 eq. 14) with the passive share of models/v250_coach.toml ([semi_active]
+#: lateral_passive_share = 0.3) brings it back to 450 km/h at N_MV -16..-18 % (without them -26..-34 %):
+#: benchmarks/semi_active_stability_results.md, the trade-off of every floor tried.
+MIN_CURRENT = {"vertical": 0.0, "lateral": 0.6}
 CONTROLS = ("passive",) + LAWS
 
 
@@ -41,8 +43,8 @@ class Control:
     ``stuck`` with ``fault_current`` A, ``disconnected``)."""
 
     law: str = "passive"
-    vertical: dict = field(default_factory=lambda: {"c_sky": CALIBRATED["vertical"]})
-    lateral: dict = field(default_factory=lambda: {"c_sky": CALIBRATED["lateral"]})
+    vertical: dict = field(default_factory=lambda: default_gains("skyhook", "vertical"))
+    lateral: dict = field(default_factory=lambda: default_gains("skyhook", "lateral"))
     faults: dict = field(default_factory=dict)  # element name -> (fault, current A)
 
     def __post_init__(self):
@@ -58,12 +60,14 @@ class Control:
 
 
 def default_gains(law: str, direction: str) -> dict:
-    """Gains of ``law`` for the ``vertical`` or ``lateral`` loops: the :data:`CALIBRATED` skyhook damping rates, and
+    """Gains of ``law`` for the ``vertical`` or ``lateral`` loops: the :data:`CALIBRATED` skyhook damping rates (the
+    skyhook with the :data:`MIN_CURRENT` floor), and
     for the other laws the same rates in the roles they play (groundhook C_gnd, hybrid G with alpha 0.5, modified skyhook
     alpha -0.5 as seed 002 tuned it); on-off laws switch to the actuator's saturation (a large demand)."""
     c = CALIBRATED[direction]
+    floor = {"i_min": MIN_CURRENT[direction]} if MIN_CURRENT[direction] > 0 else {}
     return {
-        "skyhook": {"c_sky": c},
+        "skyhook": {"c_sky": c, **floor},
         "on_off_skyhook": {"f_on": 1e6},
         "groundhook": {"c_gnd": c},
         "on_off_groundhook": {"f_on": 1e6},

@@ -15,7 +15,7 @@ import numpy as np
 import pytest
 
 from railsim.sim.result import Result
-from railsim.sim.semi_active import CALIBRATED
+from railsim.sim.semi_active import CALIBRATED, MIN_CURRENT
 
 
 @pytest.fixture(scope="module")
@@ -62,7 +62,7 @@ def test_report_contents(compared):
     assert report["conditions"]["standard_conforming"] is False
     assert any("Not EN 12299 standard-conforming" in line for line in report["verdict"])
     assert (f"Semi-active setting of this comparison: skyhook (vertical c_sky = {CALIBRATED['vertical'] / 1e3:g} kN s/m; "
-            f"lateral c_sky = {CALIBRATED['lateral'] / 1e3:g} kN s/m); "
+            f"lateral c_sky = {CALIBRATED['lateral'] / 1e3:g} kN s/m, i_min = {MIN_CURRENT['lateral']:g} A); "
             "velocity estimator leaky") in " ".join(report["verdict"])
     from railsim.units import units_of
 
