@@ -50,9 +50,65 @@ _BIG_EXPONENT = re.compile(r"(\*\*|\^)\s*[(+-]*\s*\d{4,}")
 
 def convert(value: float, unit: str, expected_unit: str, *, file: str | None = None, key: str | None = None) -> float:
     """Convert ``value`` given in ``unit`` to ``expected_unit`` (a pint unit expression), checking dimensions."""
-    ureg = _registry()
     if not isinstance(unit, str) or len(unit) > 64 or _POWER_OF_NUMBER.search(unit) or _BIG_EXPONENT.search(unit):
         raise InputError(f"unknown unit {unit!r}; expected a unit such as 'kN/m' or 'kg*m^2'", file=file, key=key)
+    pair = f"{unit or 'dimensionless'} -> {expected_unit or 'dimensionless'}"
+    factors = _factors()
+    if pair in factors:  # pint's own factor (its conversion is value * factor): the same float, without pint
+        return _float(value, file, key) * factors[pair]
+    result = _convert_pint(value, unit, expected_unit, file=file, key=key)
+    _remember(pair, unit, expected_unit)
+    return result
+
+
+# Starting pint's unit registry costs ~1.5 s, most of a vehicle file's loading.  The factor pint finds for a pair of
+# multiplicative units (every unit of railsim's files) is kept in the cache directory, keyed by pint's version, so
+# that a file whose units were all seen before is read without pint.  A unit with an offset (degC) is never kept.
+_FACTORS: dict | None = None
+
+
+def _factors_path():
+    from importlib.metadata import version
+
+    from railsim.cache import cache_dir
+
+    return cache_dir() / f"unit_factors_pint-{version('pint')}.json"
+
+
+def _factors() -> dict:
+    global _FACTORS
+    if _FACTORS is None:
+        import json
+
+        try:
+            data = json.loads(_factors_path().read_text())
+            _FACTORS = {k: float(v) for k, v in data.items()} if isinstance(data, dict) else {}
+        except (OSError, ValueError, TypeError):
+            _FACTORS = {}
+    return _FACTORS
+
+
+def _remember(pair: str, unit: str, expected_unit: str) -> None:
+    import json
+    import os
+
+    try:
+        factor = _convert_pint(1.0, unit, expected_unit)
+        if not (math.isfinite(factor) and _convert_pint(0.0, unit, expected_unit) == 0.0
+                and _convert_pint(2.0, unit, expected_unit) == 2.0 * factor):
+            return  # not a pure scale (an offset unit): always through pint
+        factors = _factors()
+        factors[pair] = factor
+        path = _factors_path()
+        tmp = path.with_name(f".{path.name}.{os.getpid()}.tmp")
+        tmp.write_text(json.dumps(factors, indent=0, sort_keys=True))
+        os.replace(tmp, path)
+    except OSError:  # a read-only cache: pint again next time
+        pass
+
+
+def _convert_pint(value: float, unit: str, expected_unit: str, *, file: str | None = None, key: str | None = None) -> float:
+    ureg = _registry()
     try:
         q = ureg.Quantity(_float(value, file, key), unit or "dimensionless")
         target = ureg.Unit(expected_unit or "dimensionless")

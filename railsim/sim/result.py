@@ -8,13 +8,14 @@ Layout of a run directory (format version 2):
   "incomplete" with the reason), ``rows``; rewritten atomically (temporary file + rename), never half-written.
 * ``channels.h5`` (HDF5, once the run has ended, complete or not): one 1-D float64 dataset per channel, in the
   order of the metadata (``time`` in s, ``s`` the position of the vehicle's reference point along the track in m,
-  then the channels), each with attributes ``unit`` and ``description``; chunked (4096 samples) and compressed
-  (shuffle + deflate, which MATLAB's ``h5read`` and every HDF5 reader decode); the file's attributes repeat the
+  then the channels), each with attributes ``unit`` and ``description``; chunked (4096 samples), not compressed
+  (:data:`COMPRESSION`: deflate saved a quarter of the size for a fifth of a run's time); the file's attributes repeat the
   metadata (``metadata``, JSON) and the ``channels`` order.  Read it with h5py, pandas, MATLAB, Julia, ...
 * ``channels.f64`` (while the run goes): the journal, little-endian float64 rows, appended in whole rows and flushed
   at every checkpoint; a reader takes only the complete rows that the metadata's ``rows`` counts.  When the run ends
-  it is copied block by block into ``channels.h5`` and removed; a killed run keeps it (``railsim rerun --resume``).
-  Memory stays flat: nothing holds more than one chunk of rows.
+  it is read once, copied into ``channels.h5`` and removed (the rows read are the returned Result's, which the run's
+  evaluation needs in memory anyway); a killed run keeps it (``railsim rerun --resume``).  Memory stays flat while
+  the run goes: nothing holds more than one chunk of rows.
 * ``inputs/``: copies of the vehicle, actuator, profile and track files the run read (railsim.sim.inputs).
 """
 
@@ -34,9 +35,11 @@ FORMAT_VERSION = 2
 JOURNAL = "channels.f64"
 HDF5 = "channels.h5"
 CHUNK = 4096  # samples per HDF5 chunk: 20 s at 200 Hz, 32 kB per channel (railsim's choice: HDF5's advice is 10 kB-1 MB)
-# deflate level, with shuffle: a 5-minute comfort run (60 587 rows x 281 channels, 136 MB of float64) becomes 101 MB
-# (0.74) in 2.1 s on a 2-core Xeon (level 1: 0.75 in the same time; none: 1.02 in 0.3 s), 3 % of the run's 69 s.
-COMPRESSION = 4
+# deflate level (with shuffle), or None: none.  A 5-minute comfort run (60 587 rows x 249 channels, 121 MB of float64)
+# became 88 MB (0.73) in 3.0-3.7 s with deflate at levels 1-6 against 0.6 s without (2-core Xeon, 2026-12-20): the
+# channels are noise-like doubles that deflate hardly shrinks, and 3 s is a fifth of the whole run command's time
+# (benchmarks/loop_speed_results.md).  ``railsim export --mat`` still writes a compressed file.
+COMPRESSION = None
 
 
 def write_json_atomic(path: Path, data: dict) -> None:
@@ -106,7 +109,9 @@ class ResultWriter:
         self.meta["rows"] = self._rows
         write_json_atomic(self.dir / "metadata.json", self.meta)
 
-    def close(self, status: str = "complete", reason: str | None = None, extra: dict | None = None) -> None:
+    def close(self, status: str = "complete", reason: str | None = None, extra: dict | None = None) -> "Result":
+        """Mark the run ``status``, write ``channels.h5`` and remove the journal; returns the run as :meth:`Result.load`
+        would read it back (same rows, same metadata), without reading the file just written."""
         self.checkpoint()
         self._fh.close()
         self.meta["status"] = status
@@ -114,11 +119,15 @@ class ResultWriter:
             self.meta["reason"] = reason
         if extra:
             self.meta.update(extra)
+        rows = int(self.meta["rows"])
+        data = np.fromfile(self.dir / JOURNAL, dtype="<f8", count=rows * len(self.names)).reshape(rows, len(self.names))
         tmp = self.dir / f".{HDF5}.{os.getpid()}.tmp"
-        write_hdf5(tmp, self.dir / JOURNAL, self.names, self.units, self.meta)
+        write_hdf5(tmp, data, self.names, self.units, self.meta)
         os.replace(tmp, self.dir / HDF5)
         write_json_atomic(self.dir / "metadata.json", self.meta)
         (self.dir / JOURNAL).unlink()
+        meta = read_metadata(self.dir)
+        return Result(self.dir, meta["channels"], meta["units"], data, meta)
 
 
 def _journal_blocks(journal: Path, width: int, rows: int):
@@ -130,9 +139,10 @@ def _journal_blocks(journal: Path, width: int, rows: int):
             yield start, block.reshape(-1, width)
 
 
-def write_hdf5(path: Path, journal: Path, names: list[str], units: list[str], meta: dict) -> None:
-    """``channels.h5`` (module docstring) from the journal's rows, one chunk of rows in memory at a time.  The same
-    rows and metadata give the same bytes (no timestamps are stored)."""
+def write_hdf5(path: Path, rows_of, names: list[str], units: list[str], meta: dict) -> None:
+    """``channels.h5`` (module docstring) from ``rows_of``: the rows in memory (an array, one dataset written per
+    channel), or a journal's path (one chunk of rows in memory at a time).  The same rows and metadata give the same
+    bytes (no timestamps are stored)."""
     import h5py
 
     from railsim.sim.channels import describe
@@ -146,12 +156,18 @@ def write_hdf5(path: Path, journal: Path, names: list[str], units: list[str], me
         f.attrs["metadata"] = json.dumps(meta, sort_keys=True)
         sets = []
         for name, unit in zip(names, units):
+            packing = dict(compression="gzip", compression_opts=COMPRESSION, shuffle=True) if COMPRESSION else {}
             ds = f.create_dataset(name, shape=(rows,), dtype="<f8", chunks=(max(1, min(CHUNK, rows)),),
-                                  compression="gzip", compression_opts=COMPRESSION, shuffle=True, track_times=False)
+                                  track_times=False, **packing)
             ds.attrs["unit"] = unit
             ds.attrs["description"] = describe(name, unit)
             sets.append(ds)
-        for start, block in _journal_blocks(journal, len(names), rows):
+        if isinstance(rows_of, np.ndarray):
+            for j, ds in enumerate(sets):
+                if rows:
+                    ds[:] = rows_of[:rows, j]
+            return
+        for start, block in _journal_blocks(rows_of, len(names), rows):
             for j, ds in enumerate(sets):
                 ds[start:start + block.shape[0]] = block[:, j]
 

@@ -23,7 +23,8 @@ import numpy as np
 
 from railsim.errors import InputError, SimulationError
 from railsim.sim.compiled import build_stepper
-from railsim.sim.equations import build_equations, vehicle_luts
+from railsim.sim.eqcache import equations as cached_equations
+from railsim.sim.equations import vehicle_luts
 from railsim.sim.inputs import record as input_record
 from railsim.sim.result import Result, ResultWriter
 from railsim.sim.semi_active import loops_for
@@ -106,7 +107,9 @@ class Simulation:
 
             d = design(vehicle, self.lut, scenario.speed)
             self.central = {"gain": d["gain"], "x_eq": d["x_eq"]}
-        self.eq = build_equations(vehicle, self.luts, loops=self.loops, sensors=self.sensors, central=self.central)
+        # From the cache when a run of the same vehicle built them before (railsim.sim.eqcache): the graph is built
+        # only if something needs it (a compilation, a Jacobian, the uncompiled path).
+        self.eq = cached_equations(vehicle, self.luts, loops=self.loops, sensors=self.sensors, central=self.central)
         self.wheel_x = np.array([vehicle.body(ws).position[0] for ws in self.eq.layout.wheelsets])
         self.frame_x = np.array(self.eq.layout.frames)
         start = track.geometry(np.array([scenario.start]))
@@ -172,8 +175,7 @@ class Simulation:
         ramp = np.clip(travelled / FADE_IN, 0.0, 1.0)
         w = 0.5 * (1.0 - np.cos(np.pi * ramp))
         dw = np.where(ramp < 1.0, 0.5 * np.pi / FADE_IN * np.sin(np.pi * ramp), 0.0)  # dw/ds
-        irr = self.track.irregularities(s.ravel())
-        d = self.track.irregularities(s.ravel(), derivative=1)
+        irr, d = self.track.irregularity_orders(s.ravel(), 1)  # value and slope from one interpolation
         shape = s.shape
         rows = []
         for i in range(len(self.wheel_x)):
@@ -330,8 +332,7 @@ class Simulation:
             raise
         if buffer:
             writer.append(np.vstack(buffer))
-        writer.close("complete")
-        return Result.load(out_dir)
+        return writer.close("complete")
 
     def _trip(self, t, x, back, k_trip, stepper, pre, what, body=None) -> SimulationError:
         """The diagnosis of a run stopped at output sample ``k_trip``: a numerical instability when the same stretch

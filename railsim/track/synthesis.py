@@ -135,11 +135,16 @@ class TiledField:
         Values and first derivatives are continuous everywhere; the second derivative is that of the cubic
         interpolant, linear within a grid cell of length ``ds`` and discontinuous (slightly) across nodes.
         """
+        return self.orders(s, derivative)[derivative]
+
+    def orders(self, s, derivative: int = 0) -> list[dict[str, np.ndarray]]:
+        """``[value, d/ds, ...]`` up to the ``derivative``-th, as :meth:`__call__` gives each (the same floats), from
+        one interpolation: a simulator needs the value and the slope at the same points."""
         if derivative not in (0, 1, 2):
             raise ValueError(f"derivative must be 0, 1 or 2, got {derivative}")
         s = np.asarray(s, dtype=float)
         flat = s.ravel()
-        out = np.zeros((len(self.components), flat.size))
+        outs = [np.zeros((len(self.components), flat.size)) for _ in range(derivative + 1)]
         tiles = np.floor(flat / self.pitch).astype(np.int64)
         if tiles.size and tiles.min() == tiles.max():  # the common case of a simulator step: one tile
             groups = [(tiles[0], slice(None))]
@@ -150,16 +155,18 @@ class TiledField:
         for k, sel in groups:
             local = flat[sel] - k * self.pitch
             new = self._hermite(int(k), local, derivative)
-            value = new[derivative].copy()
             fade = np.nonzero(local < self.overlap)[0]
             if fade.size:
                 old = self._hermite(int(k) - 1, local[fade] + self.pitch, derivative)
                 w_new, w_old = self._weights(local[fade] / self.overlap)
-                # Leibniz: (w F)^(n) = sum_j C(n, j) w^(j) F^(n-j).
-                blended = np.zeros((len(self.components), fade.size))
-                for j in range(derivative + 1):
-                    coef = math.comb(derivative, j)
-                    blended += coef * (w_new[j] * new[derivative - j][:, fade] + w_old[j] * old[derivative - j])
-                value[:, fade] = blended
-            out[:, sel] = value
-        return {name: out[i].reshape(s.shape) for i, name in enumerate(self.components)}
+            for order, out in enumerate(outs):
+                value = new[order].copy()
+                if fade.size:
+                    # Leibniz: (w F)^(n) = sum_j C(n, j) w^(j) F^(n-j).
+                    blended = np.zeros((len(self.components), fade.size))
+                    for j in range(order + 1):
+                        coef = math.comb(order, j)
+                        blended += coef * (w_new[j] * new[order - j][:, fade] + w_old[j] * old[order - j])
+                    value[:, fade] = blended
+                out[:, sel] = value
+        return [{name: out[i].reshape(s.shape) for i, name in enumerate(self.components)} for out in outs]

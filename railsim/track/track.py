@@ -119,10 +119,18 @@ class Track:
 
     def irregularities(self, s, derivative: int = 0) -> Irregularities:
         """Irregularities (random part plus defects) at ``s`` (m), or their ``derivative``-th s-derivative."""
+        return self.irregularity_orders(s, derivative)[derivative]
+
+    def irregularity_orders(self, s, derivative: int = 0) -> list[Irregularities]:
+        """``[irregularities(s), irregularities(s, 1), ...]`` up to ``derivative``, from one interpolation of the
+        random field (the same floats as the separate calls)."""
         s = np.asarray(s, dtype=float)
+        fields = self._field.orders(s, derivative) if self._field is not None else [{}] * (derivative + 1)
+        return [self._combine(s, fields[order], order) for order in range(derivative + 1)]
+
+    def _combine(self, s, field: dict, derivative: int) -> Irregularities:
         parts = {c: np.zeros(s.shape) for c in COMPONENTS}
-        if self._field is not None:
-            parts.update(self._field(s, derivative))
+        parts.update(field)
         for defect in self.defects:
             parts[defect.component] = parts[defect.component] + defect(s, derivative)
         v, a, g, c = parts["vertical"], parts["lateral"], parts["gauge"], parts["cross_level"]

@@ -1,0 +1,108 @@
+"""The equations of a run without building their CasADi graph when nothing needs it (issue 13: fixed costs).
+
+Building the symbolic equations of the coach takes ~0.9 s, and a run whose compiled library, settled state and
+eigenvalue are in the cache needs none of the graph: only the layout (where everything is in x, u, y), the parameter
+vector and the equations' topology digest (the key of the library and of the settled state).  :func:`equations`
+returns those from the cache directory, keyed by everything the graph is built from: the vehicle's content (every
+field of its object, not its file: a vehicle changed in Python gets its own key), its contact tables, the loops,
+sensors and central feedback, and the source of railsim's code.  Anything else asked of the returned object
+(``rhs``, ``outputs_theta``, a Jacobian, the uncompiled path) builds the real equations then, once, and answers
+from them: the object behaves as :func:`railsim.sim.equations.build_equations`'s in every case, only later.
+"""
+
+from __future__ import annotations
+
+import hashlib
+import os
+import pickle
+from pathlib import Path
+
+from railsim.cache import cache_dir
+
+# The fields of railsim.sim.equations.Equations that a run reads before (or without) touching the graph.
+LIGHT = ("layout", "wheel_radius", "reference_height", "n_preload", "preload_slots", "spin_radius", "spin_radii",
+         "theta0", "theta_names")
+_SOURCE: str | None = None
+
+
+def _source_digest() -> str:
+    """sha256 of every Python file of railsim (a few ms): any change of the code that builds the graph is a miss."""
+    global _SOURCE
+    if _SOURCE is None:
+        root = Path(__file__).resolve().parents[1]
+        h = hashlib.sha256()
+        for path in sorted(root.rglob("*.py")):
+            h.update(str(path.relative_to(root)).encode())
+            h.update(path.read_bytes())
+        _SOURCE = h.hexdigest()
+    return _SOURCE
+
+
+def key(vehicle, luts, loops, sensors, central) -> str | None:
+    """The digest of everything :func:`build_equations` reads, or None when some part cannot be pickled (no cache)."""
+    import casadi as ca
+    import dataclasses
+
+    fields = [getattr(vehicle, f.name) for f in dataclasses.fields(vehicle) if f.name != "model"]  # model: from these
+    try:
+        blob = pickle.dumps((fields, luts, loops, sensors, central), protocol=4)
+    except Exception:  # an object that does not pickle: build every time
+        return None
+    h = hashlib.sha256(f"{ca.__version__} {_source_digest()}".encode())
+    h.update(blob)
+    return h.hexdigest()[:24]
+
+
+class CachedEquations:
+    """The light fields of a run's :class:`railsim.sim.equations.Equations` from the cache; any other attribute
+    builds the real equations (``build()``) and is read from them."""
+
+    def __init__(self, light: dict, topology: str, build):
+        self.__dict__.update(light)
+        self.__dict__["_static_functions"] = {"topology": topology}
+        self.__dict__["_build"] = build
+        self.__dict__["_real"] = None
+
+    def __getattr__(self, name):  # only for attributes not found in __dict__
+        if name.startswith("__"):
+            raise AttributeError(name)
+        real = self.__dict__.get("_real")
+        if real is None:
+            real = self.__dict__["_build"]()
+            real.layout = self.layout  # one layout object for the whole run (its outputs list is the same)
+            self.__dict__["_real"] = real
+        return getattr(real, name)
+
+    def theta(self, changes: dict | None = None):
+        from railsim.sim.equations import Equations
+
+        return Equations.theta(self, changes)
+
+
+def equations(vehicle, luts, *, loops=None, sensors=None, central=None):
+    """``build_equations(vehicle, luts, loops=..., sensors=..., central=...)``, from the cache when it holds them."""
+    from railsim.sim.compiled import topology
+    from railsim.sim.equations import build_equations
+
+    def build():
+        return build_equations(vehicle, luts, loops=loops, sensors=sensors, central=central)
+
+    k = key(vehicle, luts, loops, sensors, central)
+    if k is None:
+        return build()
+    path = cache_dir() / f"equations_{k}.pkl"
+    try:
+        with path.open("rb") as fh:
+            light, topo = pickle.load(fh)
+        return CachedEquations(light, topo, build)
+    except (OSError, EOFError, pickle.UnpicklingError, AttributeError, ImportError, ValueError, TypeError):
+        pass
+    eq = build()
+    try:
+        blob = pickle.dumps(({name: getattr(eq, name) for name in LIGHT}, topology(eq)), protocol=4)
+        tmp = path.with_name(f".{path.name}.{os.getpid()}.tmp")
+        tmp.write_bytes(blob)
+        os.replace(tmp, path)
+    except (OSError, pickle.PicklingError, TypeError, AttributeError):
+        pass
+    return eq
