@@ -26,6 +26,7 @@ from pathlib import Path
 HERE = Path(__file__).resolve().parent
 ROOT = HERE.parent
 SPEED = 250 / 3.6  # m/s
+PASSES = 3
 ENV = {**os.environ, "PYTHONPATH": str(ROOT), "OMP_NUM_THREADS": "1", "OPENBLAS_NUM_THREADS": "1"}
 
 
@@ -33,13 +34,54 @@ def load() -> str:
     return " / ".join(f"{v:.1f}" for v in os.getloadavg())
 
 
-def command(control: str) -> float:
-    """Wall time (s) of the whole command, from the interpreter's start to its exit."""
+def command(control: str) -> tuple[float, float]:
+    """Wall time and CPU time (user + system, s) of the whole command, from the interpreter's start to its exit.
+    The CPU time is what the command itself used: less sensitive than the wall time to the other sessions' load."""
+    import resource
+
     with tempfile.TemporaryDirectory() as tmp:
+        before = resource.getrusage(resource.RUSAGE_CHILDREN)
         t = time.perf_counter()
         subprocess.run([sys.executable, "-c", "from railsim.cli import main; main()", "run", "comfort", "--control", control,
                         "--quiet", "--out", str(Path(tmp) / "run")], check=True, env=ENV, cwd=ROOT)
-        return time.perf_counter() - t
+        wall = time.perf_counter() - t
+        after = resource.getrusage(resource.RUSAGE_CHILDREN)
+        return wall, (after.ru_utime - before.ru_utime) + (after.ru_stime - before.ru_stime)
+
+
+# Where the whole command's time goes (cProfile's cumulative times of these functions; the imports as the
+# interpreter's -X importtime reports them are in the same run's total).
+PHASES = [
+    ("load vehicle and track files", ("model/vehicle.py", "load_vehicle"), ("track/loader.py", "load_track")),
+    ("Simulation() (contact tables, equations from the cache)", ("sim/simulation.py", "__init__")),
+    ("settle + step (cached)", ("sim/static.py", "settle"), ("sim/step.py", "largest_eigenvalue")),
+    ("compiled chunks (303 calls)", ("sim/compiled.py", "advance_chunk")),
+    ("rail and track-frame inputs", ("sim/simulation.py", "rail_inputs")),
+    ("channels.h5 and the Result", ("sim/result.py", "close")),
+    ("evaluation (indices, safety, shares)", ("scenarios/__init__.py", "evaluate")),
+    ("all imports", ("<frozen importlib._bootstrap>", "_find_and_load")),
+]
+
+
+def phases(control: str = "passive") -> tuple[float, list[tuple[str, float]]]:
+    """(total, [(phase, seconds)]) of one whole command under cProfile (slower than unprofiled: shares only)."""
+    import pstats
+
+    with tempfile.TemporaryDirectory() as tmp:
+        prof, script = Path(tmp) / "prof", Path(tmp) / "railsim_main.py"
+        script.write_text("from railsim.cli import main\nmain()\n")
+        subprocess.run([sys.executable, "-m", "cProfile", "-o", str(prof), str(script), "run", "comfort",
+                        "--control", control, "--quiet", "--out", str(Path(tmp) / "run")], check=True, env=ENV, cwd=ROOT)
+        stats = pstats.Stats(str(prof)).stats
+    total = max(v[3] for v in stats.values())
+    out = []
+    for label, *functions in PHASES:
+        seconds = 0.0
+        for (file, line, name), v in stats.items():
+            if any(file.endswith(f) and name == n for f, n in functions):
+                seconds += v[3]
+        out.append((label, seconds))
+    return total, out
 
 
 def loop(engine: str, dt, duration: float = 30.0) -> tuple[float, float]:
@@ -82,10 +124,10 @@ def compute() -> tuple[float, float]:
 def main():
     from railsim.sim.benchmark import machine
 
-    command("passive"), command("skyhook")  # warm the caches (compiled libraries, settled states)
+    command("passive"), command("skyhook")  # warm the caches (compiled libraries, settled states, equations)
     loads = [load()]
     rows = []
-    for _ in range(2):  # twice, interleaved: the spread is the machine's noise
+    for _ in range(PASSES):  # interleaved: the spread is the machine's noise
         passive = command("passive")
         skyhook = command("skyhook")
         chunk, dt = loop("chunk", None)
@@ -94,6 +136,8 @@ def main():
         comp, rhs_us = compute()
         loads.append(load())
         rows.append((passive, skyhook, chunk, block, block_05, comp, rhs_us))
+    total, shares = phases()
+    loads.append(load())
     lines = [
         "# Real-time factor of the comfort run",
         "",
@@ -104,19 +148,28 @@ def main():
         "",
         f"Default step {dt * 1e3:g} ms (railsim.sim.step), output 200 Hz, 303 s (run-in + 300 s), warm cache, one process.",
         "",
-        "| pass | whole command, passive: wall s (RTF) | whole command, skyhook: wall s (RTF) | skyhook / passive time "
-        "| run loop, chunked: RTF | run loop, per sample (earlier loop): RTF | earlier loop at 0.5 ms: RTF "
-        "| compiled chunk alone: RTF | one right-hand side (us) |",
-        "| --- | --- | --- | --- | --- | --- | --- | --- | --- |",
+        "| pass | whole command, passive: wall s (RTF) | passive: CPU s (RTF) | whole command, skyhook: wall s (RTF) "
+        "| skyhook: CPU s (RTF) | skyhook / passive wall | run loop, chunked: RTF | run loop, per sample (earlier loop): RTF "
+        "| earlier loop at 0.5 ms: RTF | compiled chunk alone: RTF | one right-hand side (us) |",
+        "| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |",
     ]
-    for i, (passive, skyhook, chunk, block, block_05, comp, rhs_us) in enumerate(rows, 1):
-        lines.append(f"| {i} | {passive:.1f} ({303 / passive:.1f}) | {skyhook:.1f} ({303 / skyhook:.1f}) | {skyhook / passive:.2f} "
+    for i, ((passive, p_cpu), (skyhook, s_cpu), chunk, block, block_05, comp, rhs_us) in enumerate(rows, 1):
+        lines.append(f"| {i} | {passive:.1f} ({303 / passive:.1f}) | {p_cpu:.1f} ({303 / p_cpu:.1f}) | {skyhook:.1f} ({303 / skyhook:.1f}) "
+                     f"| {s_cpu:.1f} ({303 / s_cpu:.1f}) | {skyhook / passive:.2f} "
                      f"| {chunk:.1f} | {block:.1f} | {block_05:.1f} | {comp:.1f} | {rhs_us:.1f} |")
     lines += [
         "",
         "The run loops are 30 s of the comfort test in this process (RTF after the set-up: settle, compilation).",
+        "CPU: user + system time of the command's process (wall time less the waits for a core the other sessions hold).",
         "Target (issue 13): the whole passive command at RTF >= 20, the skyhook coach within 25 % of it.",
+        "",
+        f"Where the passive command's time goes (one run under cProfile, {total:.1f} s in all; profiling slows the Python "
+        "parts, so these are shares, not timings; a phase's imports are counted in it and again under 'all imports'):",
+        "",
+        "| phase | s | share |",
+        "| --- | --- | --- |",
     ]
+    lines += [f"| {label} | {sec:.2f} | {sec / total:.0%} |" for label, sec in shares]
     (HERE / "loop_speed_results.md").write_text("\n".join(lines) + "\n")
     print("\n".join(lines))
 

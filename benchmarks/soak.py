@@ -62,7 +62,7 @@ def soak(vehicle, track, minutes: float, control: str) -> dict:
         if m[0] >= last[0] + 60.0 - 1e-9 or m is marks[-1]:
             rows.append((m[0] / 60.0, m[2], (m[0] - last[0]) / (m[1] - last[1]), (m[0] - last[0]) / (m[3] - last[3])))
             last = m
-    return {"rows": rows, "wall": wall, "complete": complete, "rss_first": marks[0][2]}
+    return {"rows": rows, "wall": wall, "complete": complete, "rss_first": marks[0][2], "dt": sim.scenario.dt}
 
 
 def main() -> None:
@@ -75,6 +75,7 @@ def main() -> None:
     runs = {control: soak(vehicle, track, args.minutes, control) for control in ("passive", "skyhook")}
     commit = args.commit or subprocess.run(["git", "rev-parse", "--short", "HEAD"], cwd=ROOT, capture_output=True,
                                            text=True).stdout.strip()
+    steps = ", ".join(f"{control} {r['dt'] * 1e3:g} ms" for control, r in runs.items())
     lscpu = subprocess.run(["lscpu"], capture_output=True, text=True).stdout.splitlines()[:10]
     lines = [
         "# Soak benchmark: 30 simulated minutes, passive and semi-active",
@@ -89,7 +90,8 @@ def main() -> None:
         "```",
         "",
         f"Track: one straight of {track.length / 1e3:.1f} km, German low irregularities 3-150 m (seed 9); 250 km/h, "
-        "RK4 at 0.5 ms, output at 200 Hz streamed to disk.",
+        f"RK4 at the default step ({steps}), "
+        "output at 200 Hz streamed to disk.",
         "RSS is the process's resident memory (VmRSS) at the end of each simulated minute; RTF is simulated time over",
         "wall time (or over the process's CPU time) within that minute.",
         "",

@@ -38,15 +38,20 @@ def main():
     from railsim.sim.benchmark import machine
     from railsim.sim.static import settle
 
+    import os
+
+    load0 = " / ".join(f"{v:.1f}" for v in os.getloadavg())
     sim, points, wall = comfort(None)
     dt = sim.scenario.dt
     x0, pre = settle(sim.eq, SPEED)
     lam = step.largest_eigenvalue(sim.eq, x0, pre, SPEED)
     _, fine, wall_fine = comfort(dt / 4)
+    load1 = " / ".join(f"{v:.1f}" for v in os.getloadavg())
     lines = [
         "# Step convergence of the comfort test",
         "",
         f"{datetime.date.today()}, {machine()}; `PYTHONPATH=. python benchmarks/step_convergence.py`.",
+        f"Load average (1/5/15 min) before / after: {load0}; {load1} (the machine shared with other sessions).",
         "",
         f"Passive coach (models/v250_coach.toml), 250 km/h, {sim.scenario.duration:g} s (run-in + 300 s), the comfort",
         f"track's seed.  Largest |lambda| of the linearisation at the settled state: {lam:.0f} 1/s; RK4's limit",
@@ -68,13 +73,22 @@ def main():
               f"{wall_fine:.0f} s at {dt / 4 * 1e3:g} ms (the first includes its compilation if the cache was cold).",
               "Criterion (issue 13): within 0.1 %.",
               "",
-              "Not met for N_MV on the rebuilt coach, and not because of the step: its leading wheelset runs from flange",
-              "to flange at 250 km/h on this track (|y| up to 12.3 mm, rms 4.7 mm; main's constants-in-C build at 0.5 ms",
-              "gives the same 12.4 mm), a motion that amplifies any perturbation, so runs at different steps part ways",
-              "after ~15 s whatever the step (benchmarks/step_divergence_results.md: 0.3125 against 0.15625 ms differ by",
-              "the signal's own size too).  N_MV (lateral Wd-weighted acceleration in it) is then one sample of that",
-              "motion and moves by ~1 % from step to step; the vertical a_zp95 stays within 0.2 %.  The earlier coach,",
-              "whose wheelsets stayed on their treads, converged to < 1 ppm at 1 ms (issue 13)."]
+              "Not met, and no step meets it: the indices move with the step without converging.  On the default coach",
+              "(swing-arm pivots at axle height) the leading wheelset still reaches 12.4-12.6 mm on this straight track",
+              "(flange contact) at every step, and runs at different steps part ways within seconds: against a run at",
+              "0.15625 ms, a channel's difference first passes 1 % of its r.m.s. after 2.5-4 s at 1.25 ms, 3.5-6.5 s at",
+              "0.625 ms and 7-16 s at 0.3125 ms, and over the 303 s the r.m.s. of the difference is, at every step,",
+              "0.03-0.06 of the channel's own r.m.s. for the floor's vertical accelerations, 0.2-0.35 for the lateral ones",
+              "and 0.3-0.8 for the carbody's and wheelsets' lateral motions (benchmarks/step_convergence_detail.py, .json;",
+              "the same 1.25 ms with the equations' rounding changed by the masses-as-inputs build, ~1e-16 relative in the",
+              "right-hand side, moves point 1's N_MV by 1.3 %).  N_MV and a_zp95 are then statistics of",
+              "different samples of the same motion: at point 2, N_MV is 0.6927, 0.7012, 0.6898 and 0.7003 at 1.25,",
+              "0.625, 0.3125 and 0.15625 ms, a +-0.8 % scatter with no trend in the step (0.3125 against 0.15625 ms:",
+              "-1.5 %, larger than 1.25 against 0.3125 ms).  A smaller default step would cost its factor in run time",
+              "(48 / 73 / 110 / 184 s wall for the four steps in that benchmark's run, each with its ~25 s compilation)",
+              "and buy no convergence; the",
+              "criterion is reachable only for a coach whose wheelsets stay off their flanges on this track (the earlier",
+              "coach converged to < 1 ppm at 1 ms), or with indices averaged over seeds."]
     (HERE / "step_convergence_results.md").write_text("\n".join(lines) + "\n")
     print("\n".join(lines))
 

@@ -241,9 +241,14 @@ def _force_to_parent(steps, f, n):
 
 
 def _isotropic(S) -> bool:
-    """S a constant multiple of the identity (the translational block of a rigid body or composite)."""
-    return (all(_num(S[i][j]) for i in range(3) for j in range(3)) and S[0][1] == S[0][2] == S[1][2] == 0
-            and S[0][0] == S[1][1] == S[2][2])
+    """S a multiple of the identity (the translational block of a rigid body or composite): exact zeros off the
+    diagonal and one number, or one and the same symbol (a mass of the parameter vector), on it."""
+    if not all(_num(S[i][j]) and S[i][j] == 0 for i, j in ((0, 1), (0, 2), (1, 2))):
+        return False
+    d = (S[0][0], S[1][1], S[2][2])
+    if all(_num(x) for x in d):
+        return d[0] == d[1] == d[2]
+    return d[0] is d[1] and d[1] is d[2]
 
 
 def _rotate_sym(rot, S):
@@ -324,7 +329,11 @@ def _inertia_add(I, J):
         return J
     if J is None:
         return I
-    A = _sym(lambda i, j: _add(I[0][i][j], J[0][i][j]))
+    if _isotropic(I[0]) and _isotropic(J[0]):  # m1 + m2 once, so that the sum is seen isotropic when symbolic too
+        m = _add(I[0][0][0], J[0][0][0])
+        A = _sym(lambda i, j: m if i == j else 0.0)
+    else:
+        A = _sym(lambda i, j: _add(I[0][i][j], J[0][i][j]))
     B = [[_add(I[1][i][j], J[1][i][j]) for j in range(3)] for i in range(3)]
     C = _sym(lambda i, j: _add(I[2][i][j], J[2][i][j]))
     return A, B, C
@@ -350,6 +359,18 @@ def _rigid_inertia(inertia):
     cx = _cross_mat(c)
     B = [[-m * cx[i][j] if cx[i][j] else 0.0 for j in range(3)] for i in range(3)]
     C = _sym(lambda i, j: float(Io[i, j]))
+    return A, B, C
+
+
+def rigid_blocks(m, c, Ic):
+    """(A, B, C) of a rigid body at its joint's origin from its mass ``m``, centre of gravity ``c`` (3) and inertia
+    about it ``Ic`` (3x3 nested lists), numbers or casadi.SX (railsim's parameter vector): A = m 1, B = -m [c],
+    C = I_c + m (|c|^2 1 - c c^T), exact zeros folded (a lever entry of 0 leaves no term)."""
+    A = _sym(lambda i, j: m if i == j else 0.0)
+    cx = _cross_mat(c)
+    B = [[_sub(0.0, _mul(m, cx[i][j])) for j in range(3)] for i in range(3)]
+    cc = _dot(c, c)
+    C = _sym(lambda i, j: _add(Ic[i][j], _mul(m, _sub(cc if i == j else 0.0, _mul(c[i], c[j])))))
     return A, B, C
 
 
@@ -460,7 +481,12 @@ class Tree:
     :meth:`rnea`, :meth:`crba`, :meth:`kinematics`, :meth:`functions`.
     """
 
-    def __init__(self, model):
+    def __init__(self, model, inertia=None):
+        """``inertia``: None (the model's inertias, numbers), or ``inertia(jid, pin_inertia, axis)`` -> (A, B, C)
+        (:func:`rigid_blocks`, e.g. of symbols: railsim's parameter vector) for every joint that moves a mass, with
+        ``axis`` the spin axis where the structure relies on the body's symmetry about it (its two moments across
+        the axis must then stay one value), else None.  The structure (which joints carry mass, which leaves are
+        symmetric) is decided on the model's numbers."""
         self.model = model
         self.njoints = model.njoints
         self.nv = model.nv
@@ -497,6 +523,10 @@ class Tree:
         for k, nd in enumerate(self.nodes):
             nd.turnless = (nd.kind == "R" and nd.joint is not None and k not in parents
                            and nd.inertia is not None and _symmetric_about(nd.inertia, nd.axis))
+        if inertia is not None:
+            for nd in self.nodes:
+                if nd.joint is not None and nd.inertia is not None:
+                    nd.inertia = inertia(nd.joint, model.inertias[nd.joint], nd.axis if nd.turnless else None)
         # Runs of translations inside one joint: node k internal (not a joint's own frame, so its only child is
         # k + 1, with no body and no external force) and both translations.
         self.runs = []

@@ -257,8 +257,9 @@ class _BodyState:
 class Parameters:
     """The numeric parameters of a vehicle as symbols: the parameter vector ``theta`` of the equations.
 
-    Every stiffness, damping value, force-velocity table, bumpstop table, and the semi-active loops' gains and
-    actuator constants enter the right-hand side as entries of ``theta`` instead of constants, so that the compiled
+    Every mass, centre of gravity and inertia (per joint of the Pinocchio model: :meth:`inertia`), stiffness,
+    damping value, force-velocity table, bumpstop table, and the semi-active loops' gains and actuator constants
+    enter the right-hand side as entries of ``theta`` instead of constants, so that the compiled
     code depends on the vehicle's topology alone: another gain or a stiffer spring reuses the compiled library
     (railsim.sim.compiled) with another ``theta``.  ``names`` say what each entry is ("element.key[i]"),
     ``values`` are the vehicle's own values.  Values that choose the code's structure stay constants: a table's
@@ -319,9 +320,46 @@ class Parameters:
                                    corner_hz=self.value(f"{name}.corner_hz", loop.corner_hz),
                                    fault_current=self.value(f"{name}.fault_current", loop.fault_current))
 
+    def inertia(self, name: str, inertia, axis=None):
+        """``(m, c, Ic)`` of a joint's pin.Inertia (welded bodies included) as symbols ``inertia.NAME.mass``,
+        ``.lever[i]``, ``.I[i,j]`` (i <= j); the entries that are exactly zero stay constants (they shape the code:
+        a lever of 0 leaves no term).  ``axis``: the spin axis of a body the dynamics treat as symmetric about it,
+        whose two moments across the axis are then one entry (``.I[i,i]`` names both)."""
+        m = float(inertia.mass)
+        c = [float(v) for v in inertia.lever]
+        Ic = np.asarray(inertia.inertia, dtype=float)
+        if not self.symbolic:
+            return m, c, [[float(Ic[i, j]) for j in range(3)] for i in range(3)]
+        m_s = self.scalar(f"inertia.{name}.mass", m) if m != 0 else 0.0
+        c_s = [self.scalar(f"inertia.{name}.lever[{i}]", v) if v != 0 else 0.0 for i, v in enumerate(c)]
+        I_s = [[None] * 3 for _ in range(3)]
+        for i in range(3):
+            for j in range(i, 3):
+                tied = axis is not None and i == j == (axis + 2) % 3
+                if tied:
+                    I_s[i][j] = I_s[(axis + 1) % 3][(axis + 1) % 3]
+                else:
+                    I_s[i][j] = self.scalar(f"inertia.{name}.I[{i},{j}]", Ic[i, j]) if Ic[i, j] != 0 else 0.0
+                I_s[j][i] = I_s[i][j]
+        return m_s, c_s, I_s
+
     @property
     def symbol(self):
         return ca.vertcat(*self._syms) if self._syms else ca.SX(0, 1)
+
+
+def _inverse3(I):
+    """The inverse of a symmetric 3x3 (nested lists of numbers or SX): 1/I_ii where it is diagonal (exact zeros
+    off it), else the adjugate over the determinant."""
+    off = [I[0][1], I[0][2], I[1][2]]
+    if all(isinstance(v, float) and v == 0.0 for v in off):
+        return [[1.0 / I[i][i] if i == j else 0.0 for j in range(3)] for i in range(3)]
+    M = ca.SX(3, 3)
+    for i in range(3):
+        for j in range(3):
+            M[i, j] = I[i][j]
+    inv = ca.inv(M)
+    return [[inv[i, j] for j in range(3)] for i in range(3)]
 
 
 def preload_slots(vehicle) -> dict[str, slice]:
@@ -618,12 +656,26 @@ def build_equations(vehicle, lut=None, creep: str = "polach", loops: dict | None
     from railsim.contact.creep import kalker_saturated_forces
     from railsim.contact.polach import polach_forces
     from railsim.model.pinocchio_model import host_joint_names
-    from railsim.model.tree import Base, Tree
+    from railsim.model.tree import Base, Tree, rigid_blocks
 
     creep_law = {"polach": polach_forces, "kalker": kalker_saturated_forces}[vehicle.contact.get("creep_law", creep)]
     ops = _ops.CASADI
     model = vehicle.model
-    tree = Tree(model)
+    params = Parameters(parametric)
+    # Every joint's mass, centre of gravity and inertia are entries of theta too (a heavier carbody reuses the
+    # compiled library); the numbers decide only the structure (railsim.model.tree.Tree).
+    inertias = {}
+
+    def inertia_blocks(jid, inertia, axis):
+        if jid not in inertias:
+            inertias[jid] = params.inertia(model.names[jid], inertia, axis)
+        m, c, Ic = inertias[jid]
+        A, B, C = rigid_blocks(m, c, Ic)
+        if axis is not None:  # the two moments across the spin axis: one value, one expression
+            C[(axis + 2) % 3][(axis + 2) % 3] = C[(axis + 1) % 3][(axis + 1) % 3]
+        return A, B, C
+
+    tree = Tree(model, inertia=inertia_blocks if parametric else None)
     host = host_joint_names(vehicle)
     moving = [b for b in vehicle.bodies if b.joint != "fixed"]
     bodies = [b.name for b in moving]
@@ -694,7 +746,6 @@ def build_equations(vehicle, lut=None, creep: str = "polach", loops: dict | None
             B[b.name] = B[host[b.name]]
 
     B["ground"] = _Ground()
-    params = Parameters(parametric)
     el_params = {el.name: params.section(el.name, el.params) for el in vehicle.elements}
     sym_loops = {name: params.loop(name, lp) for name, lp in loops.items()}
     theta = params.symbol
@@ -738,16 +789,21 @@ def build_equations(vehicle, lut=None, creep: str = "polach", loops: dict | None
         if by_name[name].joint != "track":
             continue
         st = B[name]
-        inertia = model.inertias[model.getJointId(name)]
-        m, c, Ic = float(inertia.mass), [float(v) for v in inertia.lever], np.asarray(inertia.inertia)
+        jid = model.getJointId(name)
+        if parametric:  # the same symbols as the tree's
+            m, c, Ic = inertias[jid] if jid in inertias else params.inertia(name, model.inertias[jid])
+            Iinv = _inverse3(Ic)
+        else:
+            inertia = model.inertias[jid]
+            m, c, Ic = float(inertia.mass), [float(v) for v in inertia.lever], np.asarray(inertia.inertia)
+            Ic, Iinv = Ic.tolist(), np.linalg.inv(Ic).tolist()
         arm = kin.matvec(st.R, c)
         acc_cg = kin.add(kin.scale(1.0 / m, st.force), [0.0, 0.0, -GRAVITY])
         moment_cg = kin.sub(st.moment, kin.cross(arm, st.force))
         w_loc = kin.matTvec(st.R, st.omega)
-        Iw = [sum(float(Ic[r, k]) * w_loc[k] for k in range(3)) for r in range(3)]
+        Iw = [sum(Ic[r][k] * w_loc[k] for k in range(3)) for r in range(3)]
         rhs = kin.sub(kin.matTvec(st.R, moment_cg), kin.cross(w_loc, Iw))
-        Iinv = np.linalg.inv(Ic)
-        alpha_loc = [sum(float(Iinv[r, k]) * rhs[k] for k in range(3)) for r in range(3)]
+        alpha_loc = [sum(Iinv[r][k] * rhs[k] for k in range(3)) for r in range(3)]
         alpha = kin.matvec(st.R, alpha_loc)
         # the joint origin's acceleration from the centre of gravity's
         acc = kin.sub(acc_cg, kin.add(kin.cross(alpha, arm), kin.cross(st.omega, kin.cross(st.omega, arm))))

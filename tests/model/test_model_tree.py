@@ -454,3 +454,59 @@ def test_bad_inputs_are_refused_in_one_line():
         Tree(m).aba([0.0], [0.0], [0.0])
     with pytest.raises(ValueError, match="MX"):
         tree.aba(ca.MX.sym("q", 50), np.zeros(50), np.zeros(50))
+
+
+@pytest.mark.parametrize("name", list(MODELS))
+def test_symbolic_inertias_match_pinocchio(name):
+    """Masses, centres of gravity and inertias as symbols (railsim's parameter vector, issue 13: a mass variant
+    reuses the compiled code): at the model's values ABA, CRBA and RNEA give Pinocchio's numbers, and at other
+    values (every mass x 1.3, every central inertia x 0.8) Pinocchio's numbers for the model with those inertias.
+    The spin axis's two moments across it stay one symbol."""
+    from railsim.model.tree import rigid_blocks
+
+    def parametrised(model):
+        """(tree, symbols, their values at the model's inertias), symbols in the order the tree asks for them."""
+        syms, values = [], []
+
+        def scalar(v):
+            if v == 0:
+                return 0.0
+            syms.append(ca.SX.sym(f"th{len(syms)}"))
+            values.append(float(v))
+            return syms[-1]
+
+        def blocks(jid, inertia, axis):
+            Ic = np.asarray(inertia.inertia)
+            I = [[None] * 3 for _ in range(3)]
+            for i in range(3):
+                for j in range(i, 3):
+                    tied = axis is not None and i == j == (axis + 2) % 3
+                    I[i][j] = I[j][i] = I[(axis + 1) % 3][(axis + 1) % 3] if tied else scalar(Ic[i, j])
+            A, B, C = rigid_blocks(scalar(inertia.mass), [scalar(c) for c in inertia.lever], I)
+            if axis is not None:
+                C[(axis + 2) % 3][(axis + 2) % 3] = C[(axis + 1) % 3][(axis + 1) % 3]
+            return A, B, C
+
+        return Tree(model, inertia=blocks), ca.vertcat(*syms), values
+
+    model = MODELS[name]()
+    tree, th, _ = parametrised(model)
+    n = model.nv
+    q, v, t, a = (ca.SX.sym(s, n) for s in ("q", "v", "tau", "a"))
+    fx = ca.SX.sym("fext", 6 * (model.njoints - 1))
+    aba = ca.Function("aba", [q, v, t, fx, th], [tree.aba(q, v, t, fx)])
+    rnea = ca.Function("rnea", [q, v, a, fx, th], [tree.rnea(q, v, a, fx)])
+    crba = ca.Function("crba", [q, th], [tree.crba(q)])
+    qv, vv, av, tau, fext, flat = _state(model, 11)
+    for mass_scale, inertia_scale in ((1.0, 1.0), (1.3, 0.8)):
+        other = model.copy()
+        for j in range(1, model.njoints):
+            I = model.inertias[j]
+            other.inertias[j] = pin.Inertia(I.mass * mass_scale, I.lever, np.asarray(I.inertia) * inertia_scale)
+        theta = parametrised(other)[2]  # the same entries in the same order, at other's values
+        assert len(theta) == th.numel()
+        data = other.createData()
+        _close(aba(qv, vv, tau, flat, theta), pin.aba(other, data, qv, vv, tau, fext))
+        _close(rnea(qv, vv, av, flat, theta), pin.rnea(other, data, qv, vv, av, fext))
+        M = pin.crba(other, data, qv).copy()
+        _close(crba(qv, theta), np.triu(M) + np.triu(M, 1).T)

@@ -117,3 +117,44 @@ def test_the_library_key_is_the_topology(coach_pair):
     assert compiled._key(eq2, 4, 200) == compiled._key(eq, 4, 200)
     assert not np.array_equal(eq2.theta0, eq.theta0)
     assert compiled._key(const, 4, 200) != compiled._key(eq, 4, 200)
+
+
+def test_a_heavier_carbody_reuses_the_library(coach_pair):
+    """Masses and inertias are inputs too (issue 13 item 3): a carbody 10 % heavier (and 10 % more inertia) has the
+    same library key, loads the base vehicle's library without a compilation, and 0.25 s from its own settled
+    state on the irregular track give the states of the variant's constants-in-C build (1e-10 relative, as above),
+    which differ from the base vehicle's."""
+    from railsim.model.pinocchio_model import build_model
+
+    vehicle, sim, eq, const, x0, pre = coach_pair
+    heavier = [dataclasses.replace(b, mass=1.1 * b.mass, inertia=tuple(1.1 * i for i in b.inertia)) if b.name == "carbody" else b
+               for b in vehicle.bodies]
+    v2 = dataclasses.replace(vehicle, bodies=heavier)
+    v2.model = build_model(v2)
+    eq2 = build_equations(v2, sim.luts)
+    assert compiled._key(eq2, STEPS, 0) == compiled._key(eq, STEPS, 0)
+    assert "inertia.carbody.mass" in eq.theta_names
+    i = eq.theta_names.index("inertia.carbody.mass")
+    assert eq2.theta0[i] == pytest.approx(1.1 * eq.theta0[i], rel=1e-12)
+    compiled.build_stepper(eq, pre, DT, STEPS, speed=SPEED)  # the base vehicle's library (compiled here if new)
+    before = compiled.COMPILATIONS
+    const2 = build_equations(v2, sim.luts, parametric=False)
+    x2, pre2 = settle(const2, SPEED)
+    stepper = compiled.build_stepper(eq2, pre2, DT, STEPS, speed=SPEED)
+    assert stepper.compiled and not stepper.compiled_now and compiled.COMPILATIONS == before
+    block, _ = compiled.rk4_block_constants(const2, pre2, DT, STEPS)
+    (ref_block,) = compiled.compile_functions([block], "reference_constants_heavier")
+    base = compiled.build_stepper(eq, pre, DT, STEPS, speed=SPEED)
+    p = np.array([SPEED, 1.0, 1.0])
+    offsets = DT * (np.repeat(np.arange(STEPS), 3) + np.tile([0.0, 0.5, 1.0], STEPS))
+    x_new, x_ref, x_base = x2.copy(), x2.copy(), x2.copy()
+    worst = 0.0
+    for k in range(100):  # 0.25 s
+        U = sim.rail_inputs(1.0 + k * STEPS * DT + offsets)
+        x_new = stepper.advance(x_new, U, p)
+        x_ref = np.asarray(ref_block(x_ref, U, np.tile(p[:, None], (1, STEPS)))).ravel()
+        x_base = base.advance(x_base, U, p)
+        worst = max(worst, _rel(x_new, x_ref))
+    print(f"heavier carbody through theta vs its constants build: states {worst:.2e}")
+    assert worst <= 1e-10
+    assert _rel(x_base, x_ref) > 1e-7  # the mass reaches the dynamics
