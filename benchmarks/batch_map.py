@@ -101,11 +101,11 @@ def worker(n: int) -> None:
 
 
 def two_processes(K: int) -> float:
-    """Wall time of K single chunk calls split over two processes started together (best of 3 tries)."""
+    """Wall time of K single chunk calls split over two processes started together (best of 2 tries)."""
     env = {**os.environ, "PYTHONPATH": str(ROOT), "OMP_NUM_THREADS": "1"}
     out = np.inf
-    for _ in range(3):
-        go = time.time() + 25.0  # both set up (imports, loading) before the clock starts
+    for _ in range(2):
+        go = time.time() + 15.0  # both set up (imports, loading) before the clock starts
         procs = [subprocess.Popen([sys.executable, __file__, "worker", str(K // 2), str(go)], env=env, cwd=ROOT,
                                   stdout=subprocess.PIPE, text=True) for _ in range(2)]
         times = [float(p.communicate()[0].strip().splitlines()[-1]) for p in procs]

@@ -37,11 +37,12 @@ import numpy as np
 from railsim.cache import cache_dir  # noqa: F401  (re-exported: railsim.sim.compiled.cache_dir)
 
 log = logging.getLogger("railsim.compiled")
-# -O3 -march=native: the coach's compiled chunk 20-25 % faster than at -O2 (2-core Xeon, 2026-12-20, median of 12
-# interleaved calls); -ffp-contract=off keeps gcc from fusing a*b+c into one FMA, so the states come out bit for bit
-# those of -O2 (the output channels within 1e-15).  The CPU is part of the library's key (a cache carried to another
-# machine compiles again rather than loading instructions that machine may lack).
-CFLAGS = ("-O3", "-march=native", "-ffp-contract=off", "-fPIC", "-shared")
+# -O3 -march=native: the coach's compiled chunk ~15-25 % faster than at -O2 (2-core AMD EPYC, 2026-12-20, best of 40
+# interleaved calls: 0.037 against 0.043 s per chunk); -fno-math-errno lets sqrt be one instruction (a few % more; the
+# same correctly rounded result).  -ffp-contract=off keeps gcc from fusing a*b+c into one FMA, so the states come
+# out bit for bit those of -O2 (checked over a chunk on the irregular track).  The CPU is part of the library's key (a
+# cache carried to another machine compiles again rather than loading instructions that machine may lack).
+CFLAGS = ("-O3", "-march=native", "-ffp-contract=off", "-fno-math-errno", "-fPIC", "-shared")
 COMPILATIONS = 0  # gcc runs of this process (a warm cache gives none)
 
 

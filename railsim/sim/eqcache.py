@@ -48,7 +48,9 @@ def key(vehicle, luts, loops, sensors, central) -> str | None:
         blob = pickle.dumps((fields, luts, loops, sensors, central), protocol=4)
     except Exception:  # an object that does not pickle: build every time
         return None
-    h = hashlib.sha256(f"{ca.__version__} {_source_digest()}".encode())
+    import pinocchio as pin  # the model's composition (welded bodies) is Pinocchio's
+
+    h = hashlib.sha256(f"{ca.__version__} {pin.__version__} {_source_digest()}".encode())
     h.update(blob)
     return h.hexdigest()[:24]
 
