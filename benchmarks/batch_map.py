@@ -7,7 +7,8 @@ the same inputs, the best of several calls:
 
 * ``K x single``: the single-variant chunk called K times one after the other (one core);
 * ``map serial``: the mapped function, CasADi's serial loop (one core): what batching saves in call overhead;
-* ``map openmp``: the mapped function on 2 OpenMP threads (both cores);
+* ``map openmp``: the mapped function asked for 2 OpenMP threads (both cores; serial where CasADi lacks OpenMP, see
+  the results);
 * ``2 processes``: two processes started together, each calling the single chunk K/2 times (both cores): what a
   sweep does today (railsim.studies.jobs: one process per run).
 

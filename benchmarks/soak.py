@@ -26,6 +26,7 @@ from pathlib import Path
 ROOT = Path(__file__).resolve().parent.parent
 sys.path.insert(0, str(ROOT))
 
+from railsim.errors import SimulationError  # noqa: E402
 from railsim.model import load_vehicle  # noqa: E402
 from railsim.paths import DEFAULT_VEHICLE  # noqa: E402
 from railsim.sim.benchmark import machine, rss_mb  # noqa: E402
@@ -53,16 +54,21 @@ def soak(vehicle, track, minutes: float, control: str) -> dict:
 
     t0 = time.perf_counter()
     sim = Simulation(vehicle, track, Scenario(speed=SPEED, duration=duration, control=control, name="soak"))
+    stopped = None
     with tempfile.TemporaryDirectory() as tmp:
-        result = sim.run(Path(tmp) / "run", progress=progress)
-        complete = result.complete
+        try:
+            result = sim.run(Path(tmp) / "run", progress=progress)
+            complete = result.complete
+        except SimulationError as exc:  # a derailment diagnosis: the minutes before it still show the memory
+            complete, stopped = False, str(exc)
     wall = time.perf_counter() - t0
     rows, last = [], marks[0]  # the first mark follows set-up, equilibrium and compilation
     for m in marks[1:]:
         if m[0] >= last[0] + 60.0 - 1e-9 or m is marks[-1]:
             rows.append((m[0] / 60.0, m[2], (m[0] - last[0]) / (m[1] - last[1]), (m[0] - last[0]) / (m[3] - last[3])))
             last = m
-    return {"rows": rows, "wall": wall, "complete": complete, "rss_first": marks[0][2], "dt": sim.scenario.dt}
+    return {"rows": rows, "wall": wall, "complete": complete, "rss_first": marks[0][2], "dt": sim.scenario.dt,
+            "stopped": stopped}
 
 
 def main() -> None:
@@ -107,7 +113,7 @@ def main() -> None:
             f"## {control}",
             "",
             f"Completed: {r['complete']}; wall time {r['wall'] / 60:.1f} min including set-up; RSS after set-up "
-            f"{r['rss_first']:.0f} MB.",
+            f"{r['rss_first']:.0f} MB." + (f" Stopped: {r['stopped']}" if r["stopped"] else ""),
             f"RSS first / last minute: {first[1]:.1f} / {rows[-1][1]:.1f} MB (growth {rows[-1][1] - first[1]:+.1f} MB); "
             f"CPU RTF first 5 / last 5 minutes: {mean(3, rows[:5]):.2f} / {mean(3, rows[-5:]):.2f}; "
             f"wall RTF {mean(2, rows[:5]):.2f} / {mean(2, rows[-5:]):.2f}.",
