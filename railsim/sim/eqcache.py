@@ -71,6 +71,14 @@ class CachedEquations:
         real = self.__dict__.get("_real")
         if real is None:
             real = self.__dict__["_build"]()
+            if list(real.theta_names) != list(self.theta_names) or real.layout.nx != self.layout.nx:
+                # A stale entry (written by a process that mixed two versions of railsim's code): the built
+                # equations are the truth; a caller that already read the light fields must not go on with them.
+                path = self.__dict__.get("_path")
+                if path is not None:
+                    Path(path).unlink(missing_ok=True)
+                raise RuntimeError("railsim's equations cache held equations that do not match the code; it has been "
+                                   "cleared of them, run again")
             real.layout = self.layout  # one layout object for the whole run (its outputs list is the same)
             self.__dict__["_real"] = real
         return getattr(real, name)
@@ -96,7 +104,9 @@ def equations(vehicle, luts, *, loops=None, sensors=None, central=None):
     try:
         with path.open("rb") as fh:
             light, topo = pickle.load(fh)
-        return CachedEquations(light, topo, build)
+        cached = CachedEquations(light, topo, build)
+        cached.__dict__["_path"] = path
+        return cached
     except (OSError, EOFError, pickle.UnpicklingError, AttributeError, ImportError, ValueError, TypeError):
         pass
     eq = build()

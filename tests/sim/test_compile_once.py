@@ -86,6 +86,7 @@ def test_semi_active_parameters_match_constants():
     track = load_track(SCENARIO_TRACKS["comfort"])
     sim = Simulation(vehicle, track, Scenario(speed=SPEED, duration=1.0, dt=DT, control="skyhook"))
     eq = sim.eq
+    vehicle = sim.vehicle  # the semi-active coach as it runs: with its passive share (railsim.sim.semi_active)
     const = build_equations(vehicle, sim.luts, loops=sim.loops, sensors=sim.sensors, parametric=False)
     L = eq.layout
     rng = np.random.default_rng(3)
