@@ -21,9 +21,10 @@ The hunting-only figure of earlier railsim versions, the crossing of the least-d
 Semi-active loops linearised at rest: the clipped laws' demand is a switch (``force * v > 0``) that is off at the
 equilibrium, so the Jacobian sees each MR damper at zero current, its residual viscous term only (seed 003 eq. 14,
 c_d).  The linear semi-active result is therefore the current-off lower bound, not the controlled coach; the
-nonlinear runs (:mod:`railsim.stability.nonlinear`) see the loops as they act.  With every mode counted, that lower
-bound is the carbody's: on the seed coach with its MR dampers at zero current a 0.67-Hz carbody roll mode loses its
-damping at 125 km/h, long before any hunting mode (582 km/h).
+nonlinear runs (:mod:`railsim.stability.nonlinear`) see the loops as they act.  That bound is the critical speed of
+the coach whose semi-active system has failed: on the seed coach, with its 30 % passive share of the lateral dampers
+([semi_active] lateral_passive_share), a 0.63-Hz carbody roll mode loses its damping at 277 km/h on the seed's 1:20
+rails (146 km/h without the share; benchmarks/semi_active_stability_results.md).
 """
 
 from __future__ import annotations
