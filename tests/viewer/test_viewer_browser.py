@@ -52,7 +52,8 @@ def screenshot(url, path, profile, budget_ms=15000):
                "--disable-sync", "--no-first-run", "--disable-extensions", f"--user-data-dir={profile}",
                f"--window-size={W},{H}", "--hide-scrollbars", f"--virtual-time-budget={budget_ms}",
                f"--screenshot={path}", url]
-    subprocess.run(command, capture_output=True, timeout=60, check=False)
+    # 180 s: a chromium freshly installed by .ci/run builds its caches on its first start (timed out at 60 s once).
+    subprocess.run(command, capture_output=True, timeout=180, check=False)
     from PIL import Image
 
     assert path.is_file(), "chromium wrote no screenshot"
