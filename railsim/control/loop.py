@@ -14,8 +14,8 @@ Laws (``Loop.law``, with ``Loop.gains``): ``"skyhook"`` (c_sky), ``"on_off_skyho
 (current: an open-loop constant input, the seeds' passive "on" cases), ``"off"`` (zero input: passive-soft).
 The skyhook law takes an optional ``c_gnd`` (N s/m): a groundhook term on the bogie end's absolute velocity added
 to the skyhook force (Valasek 1997's hybrid with separate gains), the bogie's damping that a carbody-only skyhook
-gives up while the bogie hunts.  Any closed-loop law also takes an optional ``i_min`` (A): the least current the healthy loop commands, so that the
-actuator never falls below the force of that current (a damping floor for the bogie's motions that the law, written
+gives up while the bogie hunts.  Any closed-loop law also takes an optional ``i_min`` (A): the least current the
+healthy loop commands, so that the actuator never falls below the force of that current (a damping floor for the bogie's motions that the law, written
 for the carbody, does not see; a fault still drops the current to the fault's).
 
 Faults (``Loop.fault``): ``"zero_current"`` (failed, coil unpowered), ``"stuck"`` (input held at ``fault_current``),
