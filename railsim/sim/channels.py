@@ -42,7 +42,9 @@ QUANTITIES = {
     "xi": "longitudinal creepage at the wheel's contact (load-weighted over its contact points)",
     "eta": "lateral creepage at the wheel's contact (load-weighted over its contact points)",
     "spin": "spin creepage at the wheel's contact (load-weighted over its contact points)",
-    "shift": "lateral position of the wheel relative to its rail (flange climb when it leaves the contact table)",
+    "shift": "lateral position of the axle centre relative to the wheel's rail",
+    "contact_shift": "lateral position of the wheel's profile relative to its rail at the contact: the shift corrected "
+                     "for the wheelset's roll (the contact table's index; flange climb when it leaves the table)",
     "lift": "clearance between wheel and rail where they are closest (> 0: the wheel has lifted)",
 }
 
@@ -61,6 +63,6 @@ def describe(name: str, unit: str = "") -> str:
     if text is None:
         return f"{thing}: {quantity}"
     side = re.fullmatch(r"(.+\d)([LR])", thing)
-    if side and quantity in ("Q", "Y", "Fx", "Fy", "xi", "eta", "spin", "shift", "lift"):
+    if side and quantity in ("Q", "Y", "Fx", "Fy", "xi", "eta", "spin", "shift", "contact_shift", "lift"):
         thing = f"{side.group(1)}, {'left' if side.group(2) == 'L' else 'right'} wheel"
     return f"{thing}: {text}"

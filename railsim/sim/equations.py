@@ -525,7 +525,8 @@ def _sensor_rates(vehicle, layout, B, accel_world, sensed, u, sensors, central, 
     return rates
 
 
-def _contact_wrenches(vehicle, layout, B, u, speed, creep_scale, lut_values, rel_rolls, luts, ops, outputs, creep):
+def _contact_wrenches(vehicle, layout, B, u, speed, creep_scale, lut_values, rel_rolls, luts, ops, outputs, creep,
+                      spin_radius):
     """Wheel-rail forces of every wheel from the interpolated table values of its branches."""
     nf = len(FIELDS)
     for w, ws in enumerate(layout.wheelsets):
@@ -600,6 +601,10 @@ def _contact_wrenches(vehicle, layout, B, u, speed, creep_scale, lut_values, rel
             # Creepages averaged over the wheel's patches, weighted by their normal forces.
             outputs += [(f"{ws}{side}.xi", "1", NXI / NSUM), (f"{ws}{side}.eta", "1", NETA / NSUM), (f"{ws}{side}.spin", "1/m", NPHI / NSUM)]
             outputs.append((f"{ws}{side}.shift", "m", body.rho[1] - y_r))
+            # Where the table is read: the roll moves the wheel's profile sideways at the contact by r0 sin(roll)
+            # (the axle centre sits r0 above it), so a wheelset rolled with a cross-level irregularity has its
+            # axle-centre shift off by up to ~1.5 mm from where its wheels touch.  Flange climb is judged on this.
+            outputs.append((f"{ws}{side}.contact_shift", "m", body.rho[1] - y_r + spin_radius[ws] * ops.sin(rel_roll)))
             outputs.append((f"{ws}{side}.lift", "m", clearance))
 
 
@@ -755,7 +760,8 @@ def build_equations(vehicle, lut=None, creep: str = "polach", loops: dict | None
     sensed: dict = {}
     _element_wrenches(vehicle, layout, B, x, u, ops, outputs, damper_rates, pre, slots, wrenches, bumpstop_scale, sensed,
                       el_params, sym_loops)
-    _contact_wrenches(vehicle, layout, B, u, speed, creep_scale, lut_values, rel_rolls, luts, ops, outputs, creep_law)
+    _contact_wrenches(vehicle, layout, B, u, speed, creep_scale, lut_values, rel_rolls, luts, ops, outputs, creep_law,
+                      spin_radius)
 
     # The tree's dynamics: every element and contact force is an external force of its joint; each root moves with
     # its track frame (velocity, classical acceleration and gravity in the frame's axes, at the base frame's origin,

@@ -387,8 +387,10 @@ def default_duration(scenario: str, track, vehicle, speed: float, start: float =
 class _Derailment:
     """Per output sample: flange climb, wheel lift and loss of contact against the scenario's limits.
 
-    A wheel's shift (the wheelset's lateral position relative to that wheel's rail, > 0 to the left) climbs the
-    flange on the flange side only: the left wheel when the shift passes +max, the right wheel when it passes -max.
+    A wheel's contact shift (its profile's lateral position relative to its rail where they touch, > 0 to the
+    left: the wheelset's shift corrected for its roll, the contact table's index; the axle-centre shift alone is off
+    by r0 sin(roll), up to ~1.5 mm where the wheelset rolls with a cross-level irregularity) climbs the flange on the
+    flange side only: the left wheel when it passes +max, the right wheel when it passes -max.
     Towards the field side (a widened gauge lets the wheelset hug the other rail) the wheel only rolls further out
     on its tread; there railsim stops when the shift leaves the contact table's range by more than
     :data:`FIELD_MARGIN`, beyond which the tread contact (held at the table's last row) is no longer trusted.
@@ -405,7 +407,7 @@ class _Derailment:
         self.wheels = [f"{ws}{side}" for ws in layout.wheelsets for side in ("L", "R")]
         self.flange_side = np.array([1.0 if w.endswith("L") else -1.0 for w in self.wheels])
         index = {n: i for i, n in enumerate(names)}
-        self.shift = np.array([index[f"{w}.shift"] for w in self.wheels])
+        self.shift = np.array([index[f"{w}.contact_shift"] for w in self.wheels])
         self.lift = np.array([index[f"{w}.lift"] for w in self.wheels])
         self.load = np.array([index[f"{w}.Q"] for w in self.wheels])
         self.lost = np.zeros(len(self.wheels), dtype=np.int64)  # consecutive samples without contact
@@ -442,11 +444,11 @@ class _Derailment:
         towards_flange = self.flange_side * shift
         i = int(np.argmax(towards_flange))
         if not towards_flange[i] <= self.max_shift:  # NaN included
-            return (f"wheel {self.wheels[i]} is {abs(shift[i]) * 1e3:.1f} mm off its rail towards its flange, beyond "
+            return (f"wheel {self.wheels[i]} touches {abs(shift[i]) * 1e3:.1f} mm off its rail towards its flange, beyond "
                     f"flange climb ({self.max_shift * 1e3:.1f} mm)", self.wheels[i][:-1])
         i = int(np.argmax(-towards_flange))
         if -towards_flange[i] > self.max_field:
-            return (f"wheel {self.wheels[i]} is {abs(shift[i]) * 1e3:.1f} mm off its rail towards its field side, beyond the "
+            return (f"wheel {self.wheels[i]} touches {abs(shift[i]) * 1e3:.1f} mm off its rail towards its field side, beyond the "
                     f"contact table ({self.max_field * 1e3:.1f} mm)", self.wheels[i][:-1])
         lift = y[self.lift]
         i = int(np.argmax(lift))

@@ -33,7 +33,7 @@ def _monitor(n_wheels=4):
     names = []
     for ws in ("w1", "w2"):
         for side in ("L", "R"):
-            names += [f"{ws}{side}.shift", f"{ws}{side}.lift", f"{ws}{side}.Q"]
+            names += [f"{ws}{side}.contact_shift", f"{ws}{side}.lift", f"{ws}{side}.Q"]
 
     class L:
         wheelsets = ["w1", "w2"]
