@@ -100,6 +100,13 @@ def main() -> None:
         "output at 200 Hz streamed to disk.",
         "RSS is the process's resident memory (VmRSS) at the end of each simulated minute; RTF is simulated time over",
         "wall time (or over the process's CPU time) within that minute.",
+        "Both runs share one process, the skyhook one after the passive one: its RSS starts with the passive run's",
+        "result (the channels read back at its end, ~700 MB for 30 minutes) still held by the allocator, so what counts",
+        "is the growth within each run.",
+        "The soak of 2026-12-20 14:48 stopped both runs at 305 / 374 s, 'beyond flange climb (8.5 mm)': the derailment",
+        "monitor then judged the axle centre's shift, which a wheelset rolled with the cross-level irregularity puts up",
+        "to ~1.5 mm beyond where its wheels touch (no flange force at that instant).  It now reads the contact shift",
+        "(the table's index; tests/sim/test_sim_contact_shift.py).",
         "",
     ]
     for control, r in runs.items():
