@@ -73,7 +73,7 @@ def kalker_saturated_forces(xi, eta, phi, N, a, b, C11, C22, C23, mu, G, *, ops=
     """
     ab = a * b
     fx = -G * ab * C11 * xi
-    fy = -G * ab * C22 * eta - G * ab**1.5 * C23 * phi
+    fy = -G * ab * C22 * eta - G * ab * ops.sqrt(ab) * C23 * phi  # ab^1.5 without a call of pow
     resultant = ops.sqrt(fx * fx + fy * fy + 1e-30)  # the offset keeps the law differentiable at zero creepage
     limit = mu * N
     beta = ops.fmin(resultant / limit, 3.0)

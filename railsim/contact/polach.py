@@ -47,13 +47,15 @@ def polach_forces(xi, eta, phi, N, a, b, C11, C22, C23, mu, G, kA=1.0, kS=1.0, *
     eps = G * math.pi * a * b * c_jj * s_c / (4.0 * limit)
     force = 2.0 * limit / math.pi * (kA * eps / (1.0 + (kA * eps) ** 2) + ops.atan(kS * eps))
     spin_factor = 1.0 + 6.3 * (1.0 - ops.exp(-a / b))
-    eps_m = 8.0 / 3.0 * G * b * ops.sqrt(a * b) / limit * C23 * s_c / spin_factor
+    ab = a * b
+    root_ab = ops.sqrt(ab)  # (ab)^1.5 = ab sqrt(ab): a square root, not a call of pow
+    eps_m = 8.0 / 3.0 * G * b * root_ab / limit * C23 * s_c / spin_factor
     # With 1 - delta = 2/(1 + epsM^2) and 1 + delta = 2 epsM^2/(1 + epsM^2), Polach's KM simplifies exactly to
     # KM = -(2/3) |epsM| / (1 + epsM^2)^2, and since epsM is proportional to sC, FyS becomes
     # G (ab)^1.5 C23 psi / (1 + epsM^2)^2: the linear-theory spin force times a saturation factor.  This form has no
     # cancellation (the printed one loses all digits for large epsM) and no division by sC; the tests check it
     # against the printed formula.
-    f_ys = G * (a * b) ** 1.5 * C23 * phi / (1.0 + eps_m * eps_m) ** 2
+    f_ys = G * ab * root_ab * C23 * phi / (1.0 + eps_m * eps_m) ** 2
     fx = force * xi / s_c_safe
     fy = force * eta / s_c_safe + f_ys
     return -fx, -fy

@@ -299,6 +299,8 @@ def _compile(fns, compiler: str, lib: Path) -> str | None:
             cg.generate()
         finally:
             os.chdir(cwd)
+        source = Path(tmp) / "railsim_coach.c"
+        source.write_text(_inline_helpers(source.read_text()))
         tmp_lib = Path(tmp) / "lib.so"
         try:
             subprocess.run([compiler, *CFLAGS, str(Path(tmp) / "railsim_coach.c"), "-o", str(tmp_lib), "-lm"],
@@ -309,6 +311,54 @@ def _compile(fns, compiler: str, lib: Path) -> str | None:
         shutil.copyfile(tmp_lib, staged)
         os.replace(staged, lib)
     return None
+
+
+# CasADi's generated helpers, rewritten so that gcc inlines them into the right-hand side: in a function of ~20 000
+# instructions gcc's growth limits leave even casadi_sq a call, and fmax/fmin are calls of libm (C99 semantics for
+# NaN, which gcc will not inline without -ffinite-math-only).  The replacements are glibc's results bit for bit:
+# x when x >= y (so of two zeros the first, as glibc 2.36 returns), the other when one is NaN.  Perf of the comfort
+# run before (2026-12-20): libm fmax 1.7 %, casadi_sq 1.8 % of the command.  A helper whose text differs (another
+# CasADi version) is left as it is.
+_INLINE = "static inline __attribute__((always_inline)) "
+_HELPERS = (
+    ("casadi_real casadi_sq(casadi_real x) { return x*x;}", _INLINE + "casadi_real casadi_sq(casadi_real x) { return x*x;}"),
+    ("casadi_real casadi_fmax(casadi_real x, casadi_real y) {", _INLINE + "casadi_real casadi_fmax(casadi_real x, casadi_real y) {"),
+    ("  return fmax(x, y);", "  return (x >= y || y != y) ? x : y;"),
+    ("casadi_real casadi_fmin(casadi_real x, casadi_real y) {", _INLINE + "casadi_real casadi_fmin(casadi_real x, casadi_real y) {"),
+    ("  return fmin(x, y);", "  return (x <= y || y != y) ? x : y;"),
+    ("casadi_real casadi_fabs(casadi_real x) {", _INLINE + "casadi_real casadi_fabs(casadi_real x) {"),
+)
+
+
+# The contact tables are 1-D: CasADi's n-D interpolation loops over the 2^ndim corners with its bookkeeping; this path
+# does the same operations for ndim = 1, in the same order ((0 + (1-a) v_j) + a v_j+1, as the generic loop sums into a
+# cleared result), so the values are bit for bit the same (checked on a chunk of the comfort run; 8 % off the chunk).
+_INTERPN = ("void casadi_interpn(casadi_real* res, casadi_int ndim, const casadi_real* grid, const casadi_int* offset, "
+            "const casadi_real* values, const casadi_real* x, const casadi_int* lookup_mode, casadi_int m, casadi_int* iw, "
+            "casadi_real* w) {\n")
+_INTERPN_1D = """  if (ndim == 1) {
+    casadi_int i, j;
+    casadi_real xi, a, c0;
+    const casadi_real *g, *v0, *v1;
+    xi = x ? x[0] : 0;
+    g = grid + offset[0];
+    j = casadi_low(xi, g, offset[1]-offset[0], lookup_mode[0]);
+    a = (xi-g[j])/(g[j+1]-g[j]);
+    c0 = 1-a;
+    v0 = values + j*m;
+    v1 = v0 + m;
+    for (i=0; i<m; ++i) res[i] = (0 + c0*v0[i]) + a*v1[i];
+    return;
+  }
+"""
+
+
+def _inline_helpers(code: str) -> str:
+    """The generated C with the rewrites above (each applied only where CasADi's text is the expected one)."""
+    for old, new in _HELPERS + ((_INTERPN, _INTERPN + _INTERPN_1D),):
+        if code.count(old) == 1:
+            code = code.replace(old, new)
+    return code
 
 
 def rk4_block_constants(eq, preload: np.ndarray, dt: float, steps: int) -> tuple[ca.Function, ca.Function]:

@@ -222,13 +222,16 @@ class _BodyState:
         self.angles, self.rates = angles, rates  # (yaw, pitch, roll) and their rates, where the body has them
         self.r = kin.add(frame.origin, kin.matvec(self.RT, self.rho))
         self.rdot = kin.add(frame.origin_rate, kin.matvec(self.RT, kin.add(kin.cross(self.frame_omega, self.rho), self.qdot_t)))
+        self.R_t = joint_state.R  # body axes -> track-frame axes
         self.R = kin.matmul(self.RT, joint_state.R)
         self.omega_nospin = kin.matvec(self.RT, kin.add(self.frame_omega, joint_state.w))
         spin_axis = [self.R[0][1], self.R[1][1], self.R[2][1]]
         self.omega = kin.add(self.omega_nospin, kin.scale(spin_rate, spin_axis)) if spin_rate is not None else self.omega_nospin
         self.force = [0.0, 0.0, 0.0]  # R0 axes, N; gravity is the base frames' (railsim.model.tree.Base)
         self.moment = [0.0, 0.0, 0.0]  # about the joint origin r, R0 axes
-        self.contact_force = [0.0, 0.0, 0.0]  # wheel-rail forces, on the spinning body of a wheelset
+        # wheel-rail forces on the spinning body of a wheelset, in the track frame's axes (where the contact is
+        # computed: no rotation to R0 and back per contact patch), moment about the joint origin r
+        self.contact_force = [0.0, 0.0, 0.0]
         self.contact_moment = [0.0, 0.0, 0.0]
 
     def point(self, nominal):
@@ -244,14 +247,16 @@ class _BodyState:
     def apply_moment(self, moment):
         self.moment = kin.add(self.moment, moment)
 
-    def apply_contact(self, force, at):
+    def apply_contact(self, force, arm):
+        """A wheel-rail force at ``arm`` from the joint origin, both in the track frame's axes."""
         self.contact_force = kin.add(self.contact_force, force)
-        self.contact_moment = kin.add(self.contact_moment, kin.cross(kin.sub(at, self.r), force))
+        self.contact_moment = kin.add(self.contact_moment, kin.cross(arm, force))
 
     def local_wrench(self, contact: bool = False) -> list:
         """(force, moment about the joint origin) in the body's own axes: Pinocchio's ``fext`` of its joint."""
-        f, m = (self.contact_force, self.contact_moment) if contact else (self.force, self.moment)
-        return kin.matTvec(self.R, f) + kin.matTvec(self.R, m)
+        if contact:  # R = RT R_t: from the track frame's axes, R_t^T alone
+            return kin.matTvec(self.R_t, self.contact_force) + kin.matTvec(self.R_t, self.contact_moment)
+        return kin.matTvec(self.R, self.force) + kin.matTvec(self.R, self.moment)
 
 
 class Parameters:
@@ -525,8 +530,20 @@ def _sensor_rates(vehicle, layout, B, accel_world, sensed, u, sensors, central, 
     return rates
 
 
+def _k_hertz_range(t: ContactLUT) -> list[tuple[float, float]]:
+    """Per side, the smallest and largest k_hertz of the table: bounds of every interpolated value (the look-up is
+    linear and its shift clamped to the table), from which :func:`railsim.contact.hertz.cube_root` takes its steps."""
+    out = []
+    for side in ("left", "right"):
+        k = t.field(side, "k_hertz")
+        out.append((float(k.min()), float(k.max())))
+    return out
+
+
 def _contact_wrenches(vehicle, layout, B, u, speed, creep_scale, lut_values, rel_rolls, luts, ops, outputs, creep):
     """Wheel-rail forces of every wheel from the interpolated table values of its branches."""
+    from railsim.contact.hertz import cube_root
+
     nf = len(FIELDS)
     for w, ws in enumerate(layout.wheelsets):
         c = vehicle.wheelsets[ws]
@@ -547,6 +564,7 @@ def _contact_wrenches(vehicle, layout, B, u, speed, creep_scale, lut_values, rel
             NSUM, NXI, NETA, NPHI = 1e-9, 0.0, 0.0, 0.0
             clearance = None  # the smallest vertical gap of the wheel's branches (m): its lift when positive
             rel_roll = rel_rolls[(w, s_idx)]  # the wheelset's roll less the table's (railsim.contact.table)
+            k_range = _k_hertz_range(luts[ws])
             for k in range(K):
                 f = {name: vals[k * nf + j] for j, name in enumerate(FIELDS)}
                 # First-order roll corrections of the table: the contact angle tilts by s*rel_roll and the wheel
@@ -567,17 +585,18 @@ def _contact_wrenches(vehicle, layout, B, u, speed, creep_scale, lut_values, rel
                 pen_rate = -(body.qdot_t[2] + f["lateral_offset"] * body.rates[2] - u[layout.u(ws, side, 3)]) * cg
                 N = ops.fmax(f["k_hertz"] * pen_pos * root * (1.0 + 1.5 * CONTACT_DAMPING * pen_rate), 0.0)
                 # a, b grow as N^(1/3) = k^(1/3) sqrt(pen); a tiny floor keeps Polach finite where there is no contact.
-                n13 = f["k_hertz"] ** (1.0 / 3.0) * root + 1e-3
+                n13 = cube_root(f["k_hertz"], *k_range[s_idx], ops=ops) * root + 1e-3
                 a_semi, b_semi = f["a_coef"] * n13, f["b_coef"] * n13
                 normal = [0.0, -s * sg, cg]
                 t_lat = [0.0, cg, s * sg]
                 # Everything below is in the wheelset's track frame (the rails' frame); the rails do not move, the
-                # irregularity rates being the passing profile's (the usual moving-input convention).
-                arm = kin.matvec(body.R, [0.0, f["lateral_offset"], -f["rolling_radius"]])
-                p_c = kin.add(body.r, arm)
-                v_wheel = kin.add([speed + body.rdot[0], body.rdot[1], body.rdot[2]], kin.cross(body.omega, arm))
-                slip = kin.sub(kin.matTvec(body.RT, v_wheel), rail_vel)
+                # irregularity rates being the passing profile's (the usual moving-input convention).  The contact
+                # point's arm from the axle centre, its velocity and the force are all in the track frame's axes
+                # (R = RT R_t: rotating R_t's arm by RT and the velocity back by RT^T is the same to rounding).
+                arm = kin.matvec(body.R_t, [0.0, f["lateral_offset"], -f["rolling_radius"]])
                 omega_t = kin.matTvec(body.RT, body.omega)
+                v_axle = kin.matTvec(body.RT, [speed + body.rdot[0], body.rdot[1], body.rdot[2]])
+                slip = kin.sub(kin.add(v_axle, kin.cross(omega_t, arm)), rail_vel)
                 # The 1e-12 offset keeps the creep law differentiable at exactly zero creepage (static solve,
                 # linearisation); it is far below any physical creepage.
                 xi = slip[0] / speed + 1e-12
@@ -586,7 +605,7 @@ def _contact_wrenches(vehicle, layout, B, u, speed, creep_scale, lut_values, rel
                 fx, fy = creep(xi, eta, phi, N + 1e-3, a_semi, b_semi, f["c11"], f["c22"], f["c23"], mu, G, ops=ops)
                 fx, fy = creep_scale * fx, creep_scale * fy
                 force = kin.add(kin.add(kin.scale(N, normal), [fx, 0.0, 0.0]), kin.scale(fy, t_lat))
-                body.apply_contact(kin.matvec(body.RT, force), p_c)
+                body.apply_contact(force, arm)
                 Q = Q + force[2]
                 FX = FX + fx
                 FY = FY + fy
@@ -831,17 +850,22 @@ def build_equations(vehicle, lut=None, creep: str = "polach", loops: dict | None
 
     wrench_expr = ca.vertcat(*[ca.vertcat(*wrenches[n]) for n in slots])
     fext_expr = ca.vertcat(*[ca.vertcat(*fext.get(j, [0.0] * 6)) for j in range(1, model.njoints)])
-    rhs_sx = ca.Function("rhs_sx", [x, u, p, pre, lut_in, theta], [xdot, wrench_expr, fext_expr])
-    out_sx = ca.Function("out_sx", [x, u, p, pre, lut_in, theta], [out_expr])
+    # Common subexpressions eliminated: the same sine, rotation product or table value built twice by the code above
+    # (per contact branch, per element) is computed once in the generated C (20 331 -> 18 775 instructions).
+    rhs_sx = ca.Function("rhs_sx", [x, u, p, pre, lut_in, theta], [xdot, wrench_expr, fext_expr], {"cse": True})
+    out_sx = ca.Function("out_sx", [x, u, p, pre, lut_in, theta], [out_expr], {"cse": True})
 
     # The table look-up is an MX interpolant at the wheel's lateral position relative to its rail, corrected to
     # first order for the wheelset's roll relative to the table's (the tread moves r0*roll sideways under the axle).
+    # On a uniform grid (railsim's tables) the knot is found by one division ("exact") instead of a binary search.
     interps, path_rolls = {}, {}
     for t in {id(t): t for t in luts.values()}.values():
+        step = np.diff(t.shift)
+        uniform = {"lookup_mode": ["exact"]} if np.allclose(step, step[0], rtol=1e-9, atol=0.0) else {}
         for side_idx, side in enumerate(("left", "right")):
             data = getattr(t, side).reshape(len(t.shift), -1)  # (n, K*F)
-            interps[(id(t), side_idx)] = ca.interpolant(f"lut_{side}", "linear", [t.shift], data.T.ravel(order="F"))
-        path_rolls[id(t)] = ca.interpolant("lut_roll", "linear", [t.shift], t.path_roll)
+            interps[(id(t), side_idx)] = ca.interpolant(f"lut_{side}", "linear", [t.shift], data.T.ravel(order="F"), uniform)
+        path_rolls[id(t)] = ca.interpolant("lut_roll", "linear", [t.shift], t.path_roll, uniform)
     X = ca.MX.sym("x", layout.nx)
     U = ca.MX.sym("u", layout.nu)
     P = ca.MX.sym("p", 3)

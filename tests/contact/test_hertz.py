@@ -171,3 +171,24 @@ def test_compiled_path_normal_law_matches_hertz_and_casadi():
     fn = ca.Function("hz", [d, k, ac, bc], list(hertz_normal(d, k, ac, bc, ops=CASADI)))
     for delta in (h.delta, 0.0, -1e-6, 3e-5):
         assert [float(v) for v in fn(delta, *consts)] == pytest.approx(list(hertz_normal(delta, *consts)), rel=1e-12)
+
+
+@pytest.mark.parametrize("lo, hi", [(5.8e10, 2.06e11), (1.0e9, 1.0e13), (7.0e10, 7.0e10)])
+def test_cube_root_without_pow_is_the_cube_root(lo, hi):
+    """cube_root (Halley's iteration from the range's geometric middle, the compiled path's k_hertz^(1/3)) equals
+    numpy's correctly rounded cube root to 4 ulps over its whole range, in numpy and in casadi.SX alike, and refuses
+    a range that is not positive."""
+    import casadi as ca
+
+    from railsim.contact.hertz import cube_root
+    from railsim.ops import CASADI
+
+    x = np.geomspace(lo, hi, 20001)
+    exact = np.cbrt(x)
+    assert np.max(np.abs(cube_root(x, lo, hi) / exact - 1.0)) <= 4 * np.finfo(float).eps
+    s = ca.SX.sym("s")
+    fn = ca.Function("cbrt", [s], [cube_root(s, lo, hi, ops=CASADI)])
+    got = np.asarray(fn.map(x.size)(x)).ravel()
+    assert np.max(np.abs(got / exact - 1.0)) <= 4 * np.finfo(float).eps
+    with pytest.raises(ValueError, match="0 < lo <= hi"):
+        cube_root(1.0, 0.0, 2.0)

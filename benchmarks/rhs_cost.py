@@ -1,0 +1,120 @@
+"""Cost of the coach's right-hand side (issue 13): instruction count, compiled chunk, whole passive command.
+
+Compares source trees (checkouts of railsim, e.g. the code before and after a change) in one run, interleaved, so
+that the ratios hold on the shared, noisy 2-core machine even where the absolute times do not:
+
+* the SX right-hand side's instruction count (``rhs_sx``, the function inside ``eq.rhs_theta``);
+* the compiled chunk of the coach alone (railsim.sim.benchmark.chunk_seconds: one chunk call, 200 outputs of the
+  comfort step, on perfect track, best of 20), per output sample;
+* the whole ``railsim run comfort --control passive`` command at its default 303 s, warm caches: wall and CPU
+  (user + system) time of its process.
+
+    python benchmarks/rhs_cost.py /work/wt-base /work/wt-new [--passes 3] [--no-command]
+
+Each measurement runs in a subprocess with ``PYTHONPATH`` set to the tree and the tree as working directory.  A first,
+untimed pass warms the caches (compiled libraries, equations, settled states).  Prints a markdown table.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import os
+import resource
+import subprocess
+import sys
+import tempfile
+import time
+from pathlib import Path
+
+SPEED = 250 / 3.6  # m/s
+
+MEASURE = r"""
+import json, time
+t0 = time.perf_counter()
+from railsim.model import load_vehicle
+from railsim.paths import DEFAULT_VEHICLE, SCENARIO_TRACKS
+from railsim.sim import step
+from railsim.sim.benchmark import chunk_seconds
+from railsim.sim.compiled import build_stepper
+from railsim.sim.simulation import Scenario, Simulation
+from railsim.sim.static import settle
+from railsim.track import load_track
+
+speed = %r
+vehicle, track = load_vehicle(DEFAULT_VEHICLE), load_track(SCENARIO_TRACKS["comfort"])
+sim = Simulation(vehicle, track, Scenario(speed=speed, duration=1.0))
+eq = sim.eq
+x, pre = settle(eq, speed)
+dt = step.default_step(step.largest_eigenvalue(eq, x, pre, speed), 200.0)
+n = round(1 / (200.0 * dt))
+stepper = build_stepper(eq, pre, dt, n, chunk=200, speed=speed)
+s = chunk_seconds(stepper, x, eq.layout.nu, speed, repeats=%d)
+sx = [f for f in eq.rhs_theta.find_functions() if f.name() == "rhs_sx"]
+print(json.dumps({"chunk_s_per_sample": s, "rhs_us": s / (4 * n) * 1e6,
+                  "instructions": sx[0].n_instructions() if sx else None,
+                  "compiled_now": stepper.compiled_now, "setup_s": time.perf_counter() - t0}))
+"""
+
+
+def env(tree: Path) -> dict:
+    return {**os.environ, "PYTHONPATH": str(tree), "OMP_NUM_THREADS": "1", "OPENBLAS_NUM_THREADS": "1"}
+
+
+def measure(tree: Path, repeats: int = 20) -> dict:
+    out = subprocess.run([sys.executable, "-c", MEASURE % (SPEED, repeats)], check=True, env=env(tree), cwd=tree,
+                         capture_output=True, text=True)
+    return json.loads(out.stdout.strip().splitlines()[-1])
+
+
+def command(tree: Path, control: str = "passive") -> tuple[float, float]:
+    """Wall and CPU (user + system) seconds of the whole command, interpreter start to exit."""
+    with tempfile.TemporaryDirectory() as tmp:
+        before = resource.getrusage(resource.RUSAGE_CHILDREN)
+        t = time.perf_counter()
+        subprocess.run([sys.executable, "-c", "from railsim.cli import main; main()", "run", "comfort", "--control", control,
+                        "--quiet", "--out", str(Path(tmp) / "run")], check=True, env=env(tree), cwd=tree)
+        wall = time.perf_counter() - t
+        after = resource.getrusage(resource.RUSAGE_CHILDREN)
+    return wall, (after.ru_utime - before.ru_utime) + (after.ru_stime - before.ru_stime)
+
+
+def load() -> str:
+    return " / ".join(f"{v:.1f}" for v in os.getloadavg())
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
+    ap.add_argument("trees", nargs="+", type=Path)
+    ap.add_argument("--passes", type=int, default=3)
+    ap.add_argument("--no-command", action="store_true", help="time the compiled chunk alone")
+    args = ap.parse_args()
+    trees = [t.resolve() for t in args.trees]
+    for tree in trees:  # warm: compile, settle, cache the equations
+        info = measure(tree, repeats=1)
+        print(f"warm {tree}: {info}", file=sys.stderr)
+        if not args.no_command:
+            command(tree)
+    loads = [load()]
+    rows = []
+    for i in range(args.passes):
+        for tree in trees:
+            info = measure(tree)
+            wall, cpu = (float("nan"), float("nan")) if args.no_command else command(tree)
+            rows.append((i + 1, tree, info, wall, cpu))
+            print(f"pass {i + 1} {tree.name}: {info['chunk_s_per_sample'] * 1e3:.3f} ms/sample, {wall:.1f} s wall, "
+                  f"{cpu:.1f} s CPU", file=sys.stderr)
+        loads.append(load())
+    print(f"Load average (1/5/15 min) before and after each pass: {'; '.join(loads)}")
+    print()
+    print("| pass | tree | rhs_sx instructions | chunk alone: ms per output sample (RTF) | one RHS (us) "
+          "| passive command: wall s (RTF) | CPU s (RTF) |")
+    print("| --- | --- | --- | --- | --- | --- | --- |")
+    for i, tree, info, wall, cpu in rows:
+        s = info["chunk_s_per_sample"]
+        print(f"| {i} | {tree.name} | {info['instructions']} | {s * 1e3:.3f} ({1 / (200 * s):.1f}) | {info['rhs_us']:.2f} "
+              f"| {wall:.1f} ({303 / wall:.1f}) | {cpu:.1f} ({303 / cpu:.1f}) |")
+
+
+if __name__ == "__main__":
+    main()
