@@ -23,6 +23,7 @@ import fcntl
 import hashlib
 import logging
 import os
+import re
 import shutil
 import subprocess
 import tempfile
@@ -358,7 +359,41 @@ def _inline_helpers(code: str) -> str:
     for old, new in _HELPERS + ((_INTERPN, _INTERPN + _INTERPN_1D),):
         if code.count(old) == 1:
             code = code.replace(old, new)
-    return code
+    return _sincos(code)
+
+
+_TRIG = re.compile(r"^(\s*)(a\d+)=(sin|cos)\((a\d+)\);$")
+_ASSIGN = re.compile(r"^\s*(a\d+)\s*[-+*/]?=")
+
+
+def _sincos(code: str) -> str:
+    """Each sin(y) and cos(y) of the same work variable y (unchanged in between) as one sincos call: gcc pairs only a
+    few of them in the right-hand side (28 of ~75 in the coach's), and libm's separate sin and cos were ~7 % of the
+    comfort run (perf, 2026-12-20).  glibc's sincos runs the same code as its sin and cos, so the values are the same
+    bits (checked on a chunk of the comfort run).  The first call of a pair computes both, the second reads the other."""
+    lines = code.split("\n")
+    pending: dict = {}  # y -> (line index, function, result variable) of the first call
+    pairs = 0
+    for i, line in enumerate(lines):
+        m = _TRIG.match(line)
+        if m:
+            indent, out, fn, arg = m.groups()
+            first = pending.pop(arg, None)
+            if first is not None and first[1] != fn:
+                j, fn0, out0 = first
+                tmp = f"rs_trig{pairs}"
+                s_, c_ = (f"&{tmp}", "&rs_c") if fn0 == "cos" else ("&rs_s", f"&{tmp}")
+                got = "rs_c" if fn0 == "cos" else "rs_s"
+                lines[j] = (f"{indent}casadi_real {tmp}; {{ casadi_real rs_s, rs_c; __builtin_sincos({arg}, {s_}, {c_}); "
+                            f"{out0}={got}; }}")
+                lines[i] = f"{indent}{out}={tmp};"
+                pairs += 1
+            elif out != arg:
+                pending[arg] = (i, fn, out)
+        a = _ASSIGN.match(lines[i])
+        if a:
+            pending.pop(a.group(1), None)  # its value changes: no pair across this line
+    return "\n".join(lines)
 
 
 def rk4_block_constants(eq, preload: np.ndarray, dt: float, steps: int) -> tuple[ca.Function, ca.Function]:
