@@ -243,19 +243,20 @@ def hertz_normal(penetration, k_hertz, a_coef, b_coef, *, ops=NUMPY):
 def cube_root(x, lo: float, hi: float, *, ops=NUMPY):
     """x^(1/3) for 0 < lo <= x <= hi (known bounds, e.g. a table's range of k_hertz) without a call of pow.
 
-    Halley's iteration y <- y (y^3 + 2x) / (2 y^3 + x) from the fixed guess (lo hi)^(1/6), the geometric middle
-    of the range: its relative error r = y / x^(1/3) maps to r (r^3 + 2) / (2 r^3 + 1), cubically convergent, so
-    the number of steps that brings the worst case (x at either bound) to rounding is found here, in Python, from
-    the bounds alone (3 for the coach's range of 3.5).  A few multiplications and divisions instead of
-    libm's pow, which cost the compiled right-hand side ~7 % of the comfort run (perf, 2026-12-20); the result
-    equals the cube root to within a few ulps (tests/contact/test_hertz.py).
+    Halley's iteration y <- y (y^3 + 2x) / (2 y^3 + x) from the fixed guess (lo hi)^(1/6), the geometric middle of
+    the range: the relative error r = y / x^(1/3) maps to r (r^3 + 2) / (2 r^3 + 1), i.e. r - 1 to
+    (r - 1)^3 / (2 r^3 + 1) (cubic convergence, the error largest for x at a bound), so the number of steps that
+    brings the worst case to rounding is found here, in Python, from the bounds alone (3 for the coach's range of
+    3.5).  A few multiplications and divisions instead of libm's pow, which cost the compiled right-hand side ~7 %
+    of the comfort run (perf, 2026-12-20); the result equals the cube root to within a few ulps
+    (tests/contact/test_hertz.py).
     """
     lo, hi = float(lo), float(hi)
     if not (0.0 < lo <= hi < math.inf):
         raise ValueError(f"cube_root needs 0 < lo <= hi < inf, got lo={lo}, hi={hi}")
     guess = (lo * hi) ** (1.0 / 6.0)
     errors = [guess / lo ** (1.0 / 3.0), guess / hi ** (1.0 / 3.0)]  # r at either bound
-    steps = 1  # the step that takes an error below 1e-6 to (2/3) 1e-18, below rounding
+    steps = 1  # the last step: r - 1 maps to (r - 1)^3 / (2 r^3 + 1), an error below 1e-6 to below 1e-18
     while max(abs(r - 1.0) for r in errors) > 1e-6:
         errors = [r * (r**3 + 2.0) / (2.0 * r**3 + 1.0) for r in errors]
         steps += 1
