@@ -43,7 +43,7 @@ def main():
 
     logging.basicConfig(level=logging.INFO, format="%(name)s: %(message)s", stream=sys.stdout)
     sweep = expand({"study": "comfort", "duration": 10.0}, {"speed_kmh": [200.0, 250.0]})
-    calibration = calibration_jobs([30e3, 50e3, 80e3], [60e3, 100e3], duration=10.0)
+    calibration = calibration_jobs([30e3, 50e3, 80e3, 120e3], [60e3, 100e3, 200e3], duration=10.0)
     lines = [
         "# Compile once per vehicle topology",
         "",
@@ -53,12 +53,12 @@ def main():
         "`compilations` is railsim.sim.compiled.COMPILATIONS (gcc runs), `libraries` the coach libraries left in the",
         "cache.  Every parameter (stiffnesses, damping tables, preloads, speed, step, loop gains, actuator constants) is",
         "an input of the library, so a study compiles once per topology: the speed sweep once, the calibration twice",
-        "(its passive reference run and the skyhook coach are two topologies; its six gain pairs share one library).",
+        "(its passive reference run and the skyhook coach are two topologies; its twelve gain pairs share one library).",
         "",
         "| study | runs | compilations | libraries | wall (s) | status |",
         "| --- | --- | --- | --- | --- | --- |",
         study("comfort sweep, 200 and 250 km/h (10 s each)", sweep),
-        study("skyhook calibration, passive + 3 x 2 gain pairs (10 s each)", calibration),
+        study("skyhook calibration, passive + 4 x 3 gain pairs (10 s each)", calibration),
     ]
     (HERE / "compile_once_results.md").write_text("\n".join(lines) + "\n")
     print("\n".join(lines))
