@@ -29,6 +29,16 @@ from pathlib import Path
 
 SPEED = 250 / 3.6  # m/s
 
+# The coach, its settled state and default step: the same set-up in both snippets below (each runs in its tree).
+COACH = r"""
+vehicle, track = load_vehicle(DEFAULT_VEHICLE), load_track(SCENARIO_TRACKS["comfort"])
+sim = Simulation(vehicle, track, Scenario(speed=speed, duration=1.0))
+eq = sim.eq
+x, pre = settle(eq, speed)
+dt = step.default_step(step.largest_eigenvalue(eq, x, pre, speed), 200.0)
+n = round(1 / (200.0 * dt))
+"""
+
 MEASURE = r"""
 import json, time
 t0 = time.perf_counter()
@@ -42,13 +52,7 @@ from railsim.sim.static import settle
 from railsim.track import load_track
 
 speed = %r
-vehicle, track = load_vehicle(DEFAULT_VEHICLE), load_track(SCENARIO_TRACKS["comfort"])
-sim = Simulation(vehicle, track, Scenario(speed=speed, duration=1.0))
-eq = sim.eq
-x, pre = settle(eq, speed)
-dt = step.default_step(step.largest_eigenvalue(eq, x, pre, speed), 200.0)
-n = round(1 / (200.0 * dt))
-stepper = build_stepper(eq, pre, dt, n, chunk=200, speed=speed)
+%sstepper = build_stepper(eq, pre, dt, n, chunk=200, speed=speed)
 s = chunk_seconds(stepper, x, eq.layout.nu, speed, repeats=%d)
 sx = [f for f in eq.rhs_theta.find_functions() if f.name() == "rhs_sx"]
 print(json.dumps({"chunk_s_per_sample": s, "rhs_us": s / (4 * n) * 1e6,
@@ -71,13 +75,7 @@ from railsim.sim.static import settle
 from railsim.track import load_track
 
 speed, libs, reps = %r, %r, %d
-vehicle, track = load_vehicle(DEFAULT_VEHICLE), load_track(SCENARIO_TRACKS["comfort"])
-sim = Simulation(vehicle, track, Scenario(speed=speed, duration=1.0))
-eq = sim.eq
-x, pre = settle(eq, speed)
-dt = step.default_step(step.largest_eigenvalue(eq, x, pre, speed), 200.0)
-n = round(1 / (200.0 * dt))
-st = build_stepper(eq, pre, dt, n, chunk=200, speed=speed)
+%sst = build_stepper(eq, pre, dt, n, chunk=200, speed=speed)
 fns = [_Native(lib, "railsim_chunk", st.chunk_fn) for lib in libs]
 offsets = dt * (np.repeat(np.arange(n), 3) + np.tile([0.0, 0.5, 1.0], n))
 stage_t = (np.arange(200)[:, None] / 200.0 + offsets[None, :]).ravel()
@@ -105,13 +103,13 @@ def env(tree: Path) -> dict:
 
 
 def measure(tree: Path, repeats: int = 20) -> dict:
-    out = subprocess.run([sys.executable, "-c", MEASURE % (SPEED, repeats)], check=True, env=env(tree), cwd=tree,
+    out = subprocess.run([sys.executable, "-c", MEASURE % (SPEED, COACH, repeats)], check=True, env=env(tree), cwd=tree,
                          capture_output=True, text=True)
     return json.loads(out.stdout.strip().splitlines()[-1])
 
 
 def interleaved(tree: Path, libs: list[str], reps: int = 40) -> list[dict]:
-    out = subprocess.run([sys.executable, "-c", INTERLEAVED % (SPEED, libs, reps)], check=True, env=env(tree), cwd=tree,
+    out = subprocess.run([sys.executable, "-c", INTERLEAVED % (SPEED, libs, reps, COACH)], check=True, env=env(tree), cwd=tree,
                          capture_output=True, text=True)
     return json.loads(out.stdout.strip().splitlines()[-1])
 
