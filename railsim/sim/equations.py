@@ -247,10 +247,10 @@ class _BodyState:
     def apply_moment(self, moment):
         self.moment = kin.add(self.moment, moment)
 
-    def apply_contact(self, force, arm):
-        """A wheel-rail force at ``arm`` from the joint origin, both in the track frame's axes."""
+    def apply_contact(self, force, moment):
+        """A wheel-rail force and its moment about the joint origin, both in the track frame's axes."""
         self.contact_force = kin.add(self.contact_force, force)
-        self.contact_moment = kin.add(self.contact_moment, kin.cross(arm, force))
+        self.contact_moment = kin.add(self.contact_moment, moment)
 
     def local_wrench(self, contact: bool = False) -> list:
         """(force, moment about the joint origin) in the body's own axes: Pinocchio's ``fext`` of its joint."""
@@ -540,24 +540,97 @@ def _k_hertz_range(t: ContactLUT) -> list[tuple[float, float]]:
     return out
 
 
+# The inputs of one contact patch's law (:func:`_patch_law`), in order: the branch's vertical gap with the axle's rise
+# (m, negative in contact), its contact angle with the roll correction (rad), lateral offset and rolling radius (m),
+# Hertz constant (N/m^1.5), semi-axis coefficients, Kalker's C11, C22, C23 (table fields); the axle's vertical rate
+# in the track frame (m/s) and roll rate (rad/s), the rail's vertical and lateral rates (m/s); R_t (the axle's
+# rotation in the track frame, row-major), the wheelset's angular velocity and the axle's velocity in track axes
+# (with the speed), the speed (m/s) and the creep scale.
+PATCH_INPUTS = 14 + 9 + 3 + 3 + 2
+# Its outputs: N, fx, fy (N), creepages xi, eta (1), spin (1/m), force and its moment about the axle centre (track
+# axes, N and N m).
+PATCH_OUTPUTS = 12
+
+
+def _patch_law(creep, s: float, G: float, mu: float, k_range: tuple[float, float], cache: dict):
+    """The wheel-rail force of one contact patch (one branch of a wheel's table), computed only in contact.
+
+    ``patch(on, a) -> y`` (:data:`PATCH_INPUTS`, :data:`PATCH_OUTPUTS`): with ``on`` = 0 (the branch clear of its
+    rail) every output is zero without the law being evaluated.  A wheel has up to four branches and mostly touches
+    on one (the tread), yet each branch's contact angle, slip, Hertz and Polach laws (sines, square roots,
+    divisions, atan, exp, the cube root) cost as much clear of the rail as in contact: here they sit behind CasADi's
+    Switch, which runs only the case it selects, called from the SX right-hand side through a call node.  One
+    function per side and law constants, shared by the wheels that use them.
+    """
+    key = (creep.__name__, s, G, mu, k_range)
+    if key not in cache:
+        from railsim.contact.hertz import cube_root
+
+        ops = _ops.CASADI
+        a = ca.SX.sym("a", PATCH_INPUTS)
+        gap_heave, gamma, lateral_offset, rolling_radius, k, a_coef, b_coef, c11, c22, c23 = (a[i] for i in range(10))
+        z_rate, roll_rate, rail_z_rate, rail_y_rate = (a[i] for i in range(10, 14))
+        R_t = [[a[14 + 3 * r + c] for c in range(3)] for r in range(3)]
+        omega_t, v_axle = [a[23 + i] for i in range(3)], [a[26 + i] for i in range(3)]
+        speed, creep_scale = a[29], a[30]
+        sg, cg = ops.sin(gamma), ops.cos(gamma)
+        pen_pos = ops.fmax(-gap_heave * cg, 0.0)
+        root = ops.sqrt(pen_pos + 1e-30)  # the offset keeps the derivative finite at the contact's onset
+        # Hunt-Crossley dissipation (Hunt & Crossley, J. Appl. Mech. 42, 1975): N = k d^1.5 (1 + 1.5 alpha d').
+        # The rigid track has no pad or ballast damping, so without it the wheel-on-contact mode (~180 Hz) would
+        # ring undamped; alpha = CONTACT_DAMPING is railsim's assumption (restitution ~0.9 at 0.3 m/s).
+        pen_rate = -(z_rate + lateral_offset * roll_rate - rail_z_rate) * cg
+        N = ops.fmax(k * pen_pos * root * (1.0 + 1.5 * CONTACT_DAMPING * pen_rate), 0.0)
+        # a, b grow as N^(1/3) = k^(1/3) sqrt(pen); a tiny floor keeps Polach finite at the contact's onset.
+        n13 = cube_root(k, *k_range, ops=ops) * root + 1e-3
+        normal = [0.0, -s * sg, cg]
+        t_lat = [0.0, cg, s * sg]
+        # Everything below is in the wheelset's track frame (the rails' frame); the rails do not move, the
+        # irregularity rates being the passing profile's (the usual moving-input convention).  The contact point's
+        # arm from the axle centre, its velocity and the force are all in the track frame's axes (R = RT R_t:
+        # rotating R_t's arm by RT and the velocity back by RT^T is the same to rounding).
+        arm = kin.matvec(R_t, [0.0, lateral_offset, -rolling_radius])
+        slip = kin.sub(kin.add(v_axle, kin.cross(omega_t, arm)), [0.0, rail_y_rate, rail_z_rate])
+        # The 1e-12 offset keeps the creep law differentiable at exactly zero creepage (static solve,
+        # linearisation); it is far below any physical creepage.
+        xi = slip[0] / speed + 1e-12
+        eta = kin.dot(slip, t_lat) / speed
+        phi = kin.dot(omega_t, normal) / speed
+        fx, fy = creep(xi, eta, phi, N + 1e-3, a_coef * n13, b_coef * n13, c11, c22, c23, mu, G, ops=ops)
+        fx, fy = creep_scale * fx, creep_scale * fy
+        force = kin.add(kin.add(kin.scale(N, normal), [fx, 0.0, 0.0]), kin.scale(fy, t_lat))
+        y = ca.vertcat(N, fx, fy, xi, eta, phi, *force, *kin.cross(arm, force))
+        i = len(cache)
+        law = ca.Function(f"contact_patch{i}", [a], [y], {"cse": True})
+        clear = ca.Function(f"contact_clear{i}", [a], [ca.DM.zeros(PATCH_OUTPUTS)])
+        switch = ca.Function.conditional(f"contact_switch{i}", [clear], law)
+        on, args = ca.MX.sym("on"), ca.MX.sym("a", PATCH_INPUTS)
+        # An MX function, which SX does not inline: its call node keeps the Switch, and so the skipped evaluation.
+        cache[key] = ca.Function(f"contact_gated{i}", [on, args], [switch(on, args)], {"never_inline": True})
+    return cache[key]
+
+
 def _contact_wrenches(vehicle, layout, B, u, speed, creep_scale, lut_values, rel_rolls, luts, ops, outputs, creep,
                       spin_radius):
     """Wheel-rail forces of every wheel from the interpolated table values of its branches."""
-    from railsim.contact.hertz import cube_root
-
     nf = len(FIELDS)
+    laws_cache: dict = {}
     for w, ws in enumerate(layout.wheelsets):
         c = vehicle.wheelsets[ws]
         E, nu, mu = c["youngs_modulus"], c["poisson_ratio"], c["friction"]
         G = E / (2.0 * (1.0 + nu))
         tape = luts[ws].tape_offset
         body = B[ws]
+        k_range = _k_hertz_range(luts[ws])
+        omega_t = kin.matTvec(body.RT, body.omega)
+        v_axle = kin.matTvec(body.RT, [speed + body.rdot[0], body.rdot[1], body.rdot[2]])
+        axle = [*(body.R_t[r][col] for r in range(3) for col in range(3)), *omega_t, *v_axle, speed, creep_scale]
         for s_idx, (side, s) in enumerate(SIDES):
             vals = lut_values[(w, s_idx)]
             K = len(vals) // nf
             y_r = u[layout.u(ws, side, 0)]
             z_r = u[layout.u(ws, side, 1)]
-            rail_vel = [0.0, u[layout.u(ws, side, 2)], u[layout.u(ws, side, 3)]]
+            patch = _patch_law(creep, s, G, mu, k_range[s_idx], laws_cache)
             Q = 0.0
             Y = 0.0
             FX = 0.0
@@ -565,48 +638,23 @@ def _contact_wrenches(vehicle, layout, B, u, speed, creep_scale, lut_values, rel
             NSUM, NXI, NETA, NPHI = 1e-9, 0.0, 0.0, 0.0
             clearance = None  # the smallest vertical gap of the wheel's branches (m): its lift when positive
             rel_roll = rel_rolls[(w, s_idx)]  # the wheelset's roll less the table's (railsim.contact.table)
-            k_range = _k_hertz_range(luts[ws])
             for k in range(K):
                 f = {name: vals[k * nf + j] for j, name in enumerate(FIELDS)}
                 # First-order roll corrections of the table: the contact angle tilts by s*rel_roll and the wheel
                 # point rises by S*sin(s*rel_roll) about the wheel centre, which itself sits s*tape*sin(roll) above
-                # the axle centre.
-                gamma = f["contact_angle"] + s * rel_roll
-                sg, cg = ops.sin(gamma), ops.cos(gamma)
-                # The axle centre's rise from its nominal height, where the centred wheelset touches (zero gap).
+                # the axle centre.  The axle centre's rise is counted from its nominal height, where the centred
+                # wheelset touches (zero gap); the branch touches where gap + rise < 0.
                 heave = (body.rho[2] - body.body.position[2] + s * tape * ops.sin(body.angles[2]) - z_r
                          + f["wheel_lateral"] * ops.sin(s * rel_roll))
-                pen = -(f["gap"] + heave) * cg
-                clearance = f["gap"] + heave if clearance is None else ops.fmin(clearance, f["gap"] + heave)
-                pen_pos = ops.fmax(pen, 0.0)
-                root = ops.sqrt(pen_pos + 1e-30)  # the offset keeps the derivative finite out of contact
-                # Hunt-Crossley dissipation (Hunt & Crossley, J. Appl. Mech. 42, 1975): N = k d^1.5 (1 + 1.5 alpha d').
-                # The rigid track has no pad or ballast damping, so without it the wheel-on-contact mode (~180 Hz)
-                # would ring undamped; alpha = CONTACT_DAMPING is railsim's assumption (restitution ~0.9 at 0.3 m/s).
-                pen_rate = -(body.qdot_t[2] + f["lateral_offset"] * body.rates[2] - u[layout.u(ws, side, 3)]) * cg
-                N = ops.fmax(f["k_hertz"] * pen_pos * root * (1.0 + 1.5 * CONTACT_DAMPING * pen_rate), 0.0)
-                # a, b grow as N^(1/3) = k^(1/3) sqrt(pen); a tiny floor keeps Polach finite where there is no contact.
-                n13 = cube_root(f["k_hertz"], *k_range[s_idx], ops=ops) * root + 1e-3
-                a_semi, b_semi = f["a_coef"] * n13, f["b_coef"] * n13
-                normal = [0.0, -s * sg, cg]
-                t_lat = [0.0, cg, s * sg]
-                # Everything below is in the wheelset's track frame (the rails' frame); the rails do not move, the
-                # irregularity rates being the passing profile's (the usual moving-input convention).  The contact
-                # point's arm from the axle centre, its velocity and the force are all in the track frame's axes
-                # (R = RT R_t: rotating R_t's arm by RT and the velocity back by RT^T is the same to rounding).
-                arm = kin.matvec(body.R_t, [0.0, f["lateral_offset"], -f["rolling_radius"]])
-                omega_t = kin.matTvec(body.RT, body.omega)
-                v_axle = kin.matTvec(body.RT, [speed + body.rdot[0], body.rdot[1], body.rdot[2]])
-                slip = kin.sub(kin.add(v_axle, kin.cross(omega_t, arm)), rail_vel)
-                # The 1e-12 offset keeps the creep law differentiable at exactly zero creepage (static solve,
-                # linearisation); it is far below any physical creepage.
-                xi = slip[0] / speed + 1e-12
-                eta = kin.dot(slip, t_lat) / speed
-                phi = kin.dot(omega_t, normal) / speed
-                fx, fy = creep(xi, eta, phi, N + 1e-3, a_semi, b_semi, f["c11"], f["c22"], f["c23"], mu, G, ops=ops)
-                fx, fy = creep_scale * fx, creep_scale * fy
-                force = kin.add(kin.add(kin.scale(N, normal), [fx, 0.0, 0.0]), kin.scale(fy, t_lat))
-                body.apply_contact(force, arm)
+                gap = f["gap"] + heave
+                clearance = gap if clearance is None else ops.fmin(clearance, gap)
+                y = patch(gap < 0.0, ca.vertcat(
+                    gap, f["contact_angle"] + s * rel_roll, f["lateral_offset"], f["rolling_radius"], f["k_hertz"],
+                    f["a_coef"], f["b_coef"], f["c11"], f["c22"], f["c23"], body.qdot_t[2], body.rates[2],
+                    u[layout.u(ws, side, 3)], u[layout.u(ws, side, 2)], *axle))
+                N, fx, fy, xi, eta, phi = (y[i] for i in range(6))
+                force = [y[6], y[7], y[8]]
+                body.apply_contact(force, [y[9], y[10], y[11]])
                 Q = Q + force[2]
                 FX = FX + fx
                 FY = FY + fy
