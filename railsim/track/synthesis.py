@@ -73,6 +73,7 @@ class TiledField:
         power = self._bin_power(self._omega, 2.0 * math.pi / self.tile_length)
         self._amplitude = {name: self.scale * np.sqrt(2.0 * p) for name, p in power.items()}
         self._tile = lru_cache(maxsize=cache_tiles)(self._make_tile)
+        self._cubic_cache = lru_cache(maxsize=cache_tiles)(self._cubic)
 
     def _make_tile(self, k: int) -> np.ndarray:
         """Nodal values and slopes of tile ``k``, shape (components, 2, n + 1); node n repeats node 0 (periodic)."""
@@ -100,22 +101,29 @@ class TiledField:
         return {name: width / 6.0 * (psd(lo) + 4.0 * psd(0.5 * (lo + hi)) + psd(hi))
                 for name, psd in self.densities.items()}
 
+    def _cubic(self, k: int) -> np.ndarray:
+        """Tile k's Hermite cubics as polynomial coefficients, shape (4, components, n): cell j's value is
+        c0 + c1 t + c2 t^2 + c3 t^3 at t = (local - j ds) / ds (the interpolant of the nodal values and slopes, in
+        Horner's form: a third of the operations of the Hermite basis at every evaluation)."""
+        tile = self._tile(k)
+        y0, y1 = tile[:, 0, :-1], tile[:, 0, 1:]
+        m0, m1 = tile[:, 1, :-1] * self.ds, tile[:, 1, 1:] * self.ds
+        out = np.stack((y0, m0, 3.0 * (y1 - y0) - 2.0 * m0 - m1, 2.0 * (y0 - y1) + m0 + m1))
+        out.flags.writeable = False
+        return out
+
     def _hermite(self, k: int, local: np.ndarray, derivative: int) -> list[np.ndarray]:
         """[value, d/ds, ...] up to ``derivative`` of tile k at local offsets (0 <= local < tile_length)."""
-        tile = self._tile(k)
         h = self.ds
         pos = local / h
         j = np.minimum(pos.astype(np.int64), self.n - 1)
         t = pos - j
-        y0, y1 = tile[:, 0, j], tile[:, 0, j + 1]
-        m0, m1 = tile[:, 1, j] * h, tile[:, 1, j + 1] * h
-        t2, t3 = t * t, t * t * t
-        result = [(2 * t3 - 3 * t2 + 1) * y0 + (t3 - 2 * t2 + t) * m0 + (-2 * t3 + 3 * t2) * y1 + (t3 - t2) * m1]
+        c0, c1, c2, c3 = self._cubic_cache(k)[:, :, j]
+        result = [((c3 * t + c2) * t + c1) * t + c0]
         if derivative >= 1:
-            result.append(((6 * t2 - 6 * t) * y0 + (3 * t2 - 4 * t + 1) * m0 + (6 * t - 6 * t2) * y1
-                           + (3 * t2 - 2 * t) * m1) / h)
+            result.append(((3.0 * c3 * t + 2.0 * c2) * t + c1) / h)
         if derivative >= 2:
-            result.append(((12 * t - 6) * y0 + (6 * t - 4) * m0 + (6 - 12 * t) * y1 + (6 * t - 2) * m1) / (h * h))
+            result.append((6.0 * c3 * t + 2.0 * c2) / (h * h))
         return result
 
     def _weights(self, t: np.ndarray) -> tuple[list[np.ndarray], list[np.ndarray]]:
