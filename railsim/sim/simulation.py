@@ -177,15 +177,15 @@ class Simulation:
         w = 0.5 * (1.0 - np.cos(np.pi * ramp))
         dw = np.where(ramp < 1.0, 0.5 * np.pi / FADE_IN * np.sin(np.pi * ramp), 0.0)  # dw/ds
         irr, d = self.track.irregularity_orders(s.ravel(), 1)  # value and slope from one interpolation
-        shape = s.shape
-        rows = []
-        for i in range(len(self.wheel_x)):
-            for side in ("left", "right"):
-                value = [getattr(irr, f"{side}_{n}").reshape(shape)[i] for n in ("lateral", "vertical")]
-                slope = [getattr(d, f"{side}_{n}").reshape(shape)[i] for n in ("lateral", "vertical")]
-                rows += [w[i] * value[0], w[i] * value[1],
-                         (w[i] * slope[0] + dw[i] * value[0]) * V, (w[i] * slope[1] + dw[i] * value[1]) * V]
-        return np.array(rows)
+        # rows: per wheelset, per side (left, right): lateral, vertical, their rates
+        out = np.empty((len(self.wheel_x), 2, 4, len(t)))
+        for k, side in enumerate(("left", "right")):
+            for c, name in enumerate(("lateral", "vertical")):
+                value = getattr(irr, f"{side}_{name}").reshape(s.shape)
+                slope = getattr(d, f"{side}_{name}").reshape(s.shape)
+                out[:, k, c] = w * value
+                out[:, k, 2 + c] = (w * slope + dw * value) * V
+        return out.reshape(-1, len(t))
 
     def metadata(self, compiled: bool) -> dict:
         """Everything needed to re-run this simulation (``railsim rerun``) and to read its result."""
@@ -267,9 +267,11 @@ class Simulation:
         monitor = _Derailment(sc, L, names, float(self.lut.shift[-1]))
         buffer = []
         stage_offsets = sc.dt * (np.repeat(np.arange(N), 3) + np.tile([0.0, 0.5, 1.0], N))
-        # The distinct stage times of a block (a step's end is the next step's start, the same float): the rails
-        # are sampled there once and gathered into the stage layout.
-        unique_offsets, gather = np.unique(stage_offsets, return_inverse=True)
+        # The distinct stage times of a block (a step's end is the next step's start, the same float; the block's
+        # end is the next block's start, the next output instant): the rails are sampled once at each, 2N per
+        # output sample, and gathered into the stage layout.
+        offsets, gather = np.unique(stage_offsets, return_inverse=True)
+        per_sample = len(offsets) - 1
         last_checkpoint = -math.inf
 
         if resume:
@@ -288,11 +290,10 @@ class Simulation:
                 ks = np.arange(c0, min(c0 + chunk, n_out))
                 t0 = ks / sc.output_rate
                 # Stage times of every step of every block in the chunk, then the output instants.
-                times = np.concatenate(((t0[:, None] + unique_offsets[None, :]).ravel(), t0 + 1.0 / sc.output_rate))
+                times = np.concatenate(((t0[:, None] + offsets[None, :-1]).ravel(), [(ks[-1] + 1) / sc.output_rate]))
                 inputs = self.rail_inputs(times)
-                n_u = len(ks) * len(unique_offsets)
-                at_outputs = inputs[:, n_u:]
-                index = (np.arange(len(ks))[:, None] * len(unique_offsets) + gather[None, :]).ravel()
+                at_outputs = inputs[:, per_sample::per_sample]  # the next block's first stage: the output instant
+                index = (np.arange(len(ks))[:, None] * per_sample + gather[None, :]).ravel()
                 stages = inputs.T[index].T  # Fortran-ordered: the compiled chunk reads it in place
                 if engine == "chunk" and stepper.chunk_fn is not None and len(ks) == chunk:
                     X, Y = stepper.advance_chunk(x, stages, at_outputs, p)
