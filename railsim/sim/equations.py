@@ -540,39 +540,42 @@ def _k_hertz_range(t: ContactLUT) -> list[tuple[float, float]]:
     return out
 
 
-# The inputs of one contact patch's law (:func:`_patch_law`), in order: the branch's vertical gap with the axle's rise
-# (m, negative in contact), its contact angle with the roll correction (rad), lateral offset and rolling radius (m),
-# Hertz constant (N/m^1.5), semi-axis coefficients, Kalker's C11, C22, C23 (table fields); the axle's vertical rate
-# in the track frame (m/s) and roll rate (rad/s), the rail's vertical and lateral rates (m/s); R_t (the axle's
-# rotation in the track frame, row-major), the wheelset's angular velocity and the axle's velocity in track axes
-# (with the speed), the speed (m/s) and the creep scale.
-PATCH_INPUTS = 14 + 9 + 3 + 3 + 2
-# Its outputs: N, fx, fy (N), creepages xi, eta (1), spin (1/m), force and its moment about the axle centre (track
-# axes, N and N m).
-PATCH_OUTPUTS = 12
+# The inputs of a wheel's contact law (:func:`_wheel_law`).  Per branch of its table (BRANCH_INPUTS each): the
+# vertical gap with the axle's rise (m, negative in contact), the contact angle with the roll correction (rad), the
+# lateral offset and rolling radius (m), the Hertz constant (N/m^1.5), the semi-axis coefficients, Kalker's C11, C22,
+# C23 (table fields).  Common to the wheel (AXLE_INPUTS): the axle's vertical rate in the track frame (m/s) and roll
+# rate (rad/s), the rail's vertical and lateral rates (m/s), R_t (the axle's rotation in the track frame, row-major),
+# the wheelset's angular velocity and the axle's velocity in track axes (with the speed), the speed (m/s) and the
+# creep scale.
+BRANCH_INPUTS = 10
+AXLE_INPUTS = 4 + 9 + 3 + 3 + 2
+# Its outputs: the force and its moment about the axle centre (track axes, N, N m), the creep forces' sums fx and fy
+# (N), the normal forces' sum (N) and their sums weighted by xi, eta (N) and spin (N/m), then each branch's N (N).
+WHEEL_SUMS = 12
 
 
-def _patch_law(creep, s: float, G: float, mu: float, k_range: tuple[float, float], cache: dict):
-    """The wheel-rail force of one contact patch (one branch of a wheel's table), computed only in contact.
+def _wheel_law(creep, s: float, G: float, mu: float, k_range: tuple[float, float], branches: int, cache: dict):
+    """The wheel-rail forces of one wheel, summed over its contact patches (the branches of its table), each patch's
+    laws evaluated only where that branch touches its rail.
 
-    ``patch(on, a) -> y`` (:data:`PATCH_INPUTS`, :data:`PATCH_OUTPUTS`): with ``on`` = 0 (the branch clear of its
-    rail) every output is zero without the law being evaluated.  A wheel has up to four branches and mostly touches
-    on one (the tread), yet each branch's contact angle, slip, Hertz and Polach laws (sines, square roots,
-    divisions, atan, exp, the cube root) cost as much clear of the rail as in contact: here they sit behind CasADi's
-    Switch, which runs only the case it selects, called from the SX right-hand side through a call node.  One
-    function per side and law constants, shared by the wheels that use them.
+    ``wheel(b, a) -> y`` (b: ``branches`` x :data:`BRANCH_INPUTS`, a: :data:`AXLE_INPUTS`, y: :data:`WHEEL_SUMS` +
+    ``branches``).  A wheel has up to four branches and mostly touches on one (the tread), yet each branch's contact
+    angle, slip, Hertz and Polach laws (sines, square roots, divisions, atan, exp, the cube root) cost as much clear
+    of the rail as in contact: here each sits behind a CasADi Switch, which runs only the case it selects (a clear
+    branch gives exact zeros), in an MX function called from the SX right-hand side through one call node per wheel.
+    One function per side, law constants and number of branches, shared by the wheels that use them.
     """
-    key = (creep.__name__, s, G, mu, k_range)
+    key = (creep.__name__, s, G, mu, k_range, branches)
     if key not in cache:
         from railsim.contact.hertz import cube_root
 
         ops = _ops.CASADI
-        a = ca.SX.sym("a", PATCH_INPUTS)
-        gap_heave, gamma, lateral_offset, rolling_radius, k, a_coef, b_coef, c11, c22, c23 = (a[i] for i in range(10))
-        z_rate, roll_rate, rail_z_rate, rail_y_rate = (a[i] for i in range(10, 14))
-        R_t = [[a[14 + 3 * r + c] for c in range(3)] for r in range(3)]
-        omega_t, v_axle = [a[23 + i] for i in range(3)], [a[26 + i] for i in range(3)]
-        speed, creep_scale = a[29], a[30]
+        bsym, asym = ca.SX.sym("b", BRANCH_INPUTS), ca.SX.sym("a", AXLE_INPUTS)
+        gap_heave, gamma, lateral_offset, rolling_radius, k, a_coef, b_coef, c11, c22, c23 = (bsym[i] for i in range(10))
+        z_rate, roll_rate, rail_z_rate, rail_y_rate = (asym[i] for i in range(4))
+        R_t = [[asym[4 + 3 * r + c] for c in range(3)] for r in range(3)]
+        omega_t, v_axle = [asym[13 + i] for i in range(3)], [asym[16 + i] for i in range(3)]
+        speed, creep_scale = asym[19], asym[20]
         sg, cg = ops.sin(gamma), ops.cos(gamma)
         pen_pos = ops.fmax(-gap_heave * cg, 0.0)
         root = ops.sqrt(pen_pos + 1e-30)  # the offset keeps the derivative finite at the contact's onset
@@ -599,14 +602,20 @@ def _patch_law(creep, s: float, G: float, mu: float, k_range: tuple[float, float
         fx, fy = creep(xi, eta, phi, N + 1e-3, a_coef * n13, b_coef * n13, c11, c22, c23, mu, G, ops=ops)
         fx, fy = creep_scale * fx, creep_scale * fy
         force = kin.add(kin.add(kin.scale(N, normal), [fx, 0.0, 0.0]), kin.scale(fy, t_lat))
-        y = ca.vertcat(N, fx, fy, xi, eta, phi, *force, *kin.cross(arm, force))
+        y = ca.vertcat(*force, *kin.cross(arm, force), fx, fy, N, N * xi, N * eta, N * phi)
         i = len(cache)
-        law = ca.Function(f"contact_patch{i}", [a], [y], {"cse": True})
-        clear = ca.Function(f"contact_clear{i}", [a], [ca.DM.zeros(PATCH_OUTPUTS)])
+        law = ca.Function(f"contact_patch{i}", [bsym, asym], [y], {"cse": True})
+        clear = ca.Function(f"contact_clear{i}", [bsym, asym], [ca.DM.zeros(WHEEL_SUMS)])
         switch = ca.Function.conditional(f"contact_switch{i}", [clear], law)
-        on, args = ca.MX.sym("on"), ca.MX.sym("a", PATCH_INPUTS)
-        # An MX function, which SX does not inline: its call node keeps the Switch, and so the skipped evaluation.
-        cache[key] = ca.Function(f"contact_gated{i}", [on, args], [switch(on, args)], {"never_inline": True})
+        B, A = ca.MX.sym("b", BRANCH_INPUTS * branches), ca.MX.sym("a", AXLE_INPUTS)
+        total, normals = 0, []
+        for j in range(branches):
+            branch = B[j * BRANCH_INPUTS:(j + 1) * BRANCH_INPUTS]  # a contiguous slice: passed without a copy
+            yj = switch(branch[0] < 0.0, branch, A)
+            total = total + yj
+            normals.append(yj[8])
+        # An MX function, which SX does not inline: its call node keeps the Switches, and so the skipped laws.
+        cache[key] = ca.Function(f"contact_wheel{i}", [B, A], [ca.vertcat(total, *normals)], {"never_inline": True})
     return cache[key]
 
 
@@ -624,20 +633,15 @@ def _contact_wrenches(vehicle, layout, B, u, speed, creep_scale, lut_values, rel
         k_range = _k_hertz_range(luts[ws])
         omega_t = kin.matTvec(body.RT, body.omega)
         v_axle = kin.matTvec(body.RT, [speed + body.rdot[0], body.rdot[1], body.rdot[2]])
-        axle = [*(body.R_t[r][col] for r in range(3) for col in range(3)), *omega_t, *v_axle, speed, creep_scale]
+        R_t = [body.R_t[r][col] for r in range(3) for col in range(3)]
         for s_idx, (side, s) in enumerate(SIDES):
             vals = lut_values[(w, s_idx)]
             K = len(vals) // nf
             y_r = u[layout.u(ws, side, 0)]
             z_r = u[layout.u(ws, side, 1)]
-            patch = _patch_law(creep, s, G, mu, k_range[s_idx], laws_cache)
-            Q = 0.0
-            Y = 0.0
-            FX = 0.0
-            FY = 0.0  # the lateral creep forces alone (in the contact planes), for the wear number T gamma
-            NSUM, NXI, NETA, NPHI = 1e-9, 0.0, 0.0, 0.0
             clearance = None  # the smallest vertical gap of the wheel's branches (m): its lift when positive
             rel_roll = rel_rolls[(w, s_idx)]  # the wheelset's roll less the table's (railsim.contact.table)
+            branches = []
             for k in range(K):
                 f = {name: vals[k * nf + j] for j, name in enumerate(FIELDS)}
                 # First-order roll corrections of the table: the contact angle tilts by s*rel_roll and the wheel
@@ -648,25 +652,23 @@ def _contact_wrenches(vehicle, layout, B, u, speed, creep_scale, lut_values, rel
                          + f["wheel_lateral"] * ops.sin(s * rel_roll))
                 gap = f["gap"] + heave
                 clearance = gap if clearance is None else ops.fmin(clearance, gap)
-                y = patch(gap < 0.0, ca.vertcat(
-                    gap, f["contact_angle"] + s * rel_roll, f["lateral_offset"], f["rolling_radius"], f["k_hertz"],
-                    f["a_coef"], f["b_coef"], f["c11"], f["c22"], f["c23"], body.qdot_t[2], body.rates[2],
-                    u[layout.u(ws, side, 3)], u[layout.u(ws, side, 2)], *axle))
-                N, fx, fy, xi, eta, phi = (y[i] for i in range(6))
-                force = [y[6], y[7], y[8]]
-                body.apply_contact(force, [y[9], y[10], y[11]])
-                Q = Q + force[2]
-                FX = FX + fx
-                FY = FY + fy
-                NSUM, NXI, NETA, NPHI = NSUM + N, NXI + N * xi, NETA + N * eta, NPHI + N * phi
-                Y = Y + force[1]
-                outputs.append((f"{ws}{side}.N{k + 1}", "N", N))
-            outputs.append((f"{ws}{side}.Q", "N", Q))
-            outputs.append((f"{ws}{side}.Y", "N", Y))
-            outputs.append((f"{ws}{side}.Fx", "N", FX))
-            outputs.append((f"{ws}{side}.Fy", "N", FY))
+                branches += [gap, f["contact_angle"] + s * rel_roll, f["lateral_offset"], f["rolling_radius"],
+                             f["k_hertz"], f["a_coef"], f["b_coef"], f["c11"], f["c22"], f["c23"]]
+            axle = [body.qdot_t[2], body.rates[2], u[layout.u(ws, side, 3)], u[layout.u(ws, side, 2)], *R_t,
+                    *omega_t, *v_axle, speed, creep_scale]
+            wheel = _wheel_law(creep, s, G, mu, k_range[s_idx], K, laws_cache)
+            y = wheel(ca.vertcat(*branches), ca.vertcat(*axle))
+            force = [y[0], y[1], y[2]]
+            body.apply_contact(force, [y[3], y[4], y[5]])
+            nsum = 1e-9 + y[8]
+            for k in range(K):
+                outputs.append((f"{ws}{side}.N{k + 1}", "N", y[WHEEL_SUMS + k]))
+            outputs.append((f"{ws}{side}.Q", "N", force[2]))
+            outputs.append((f"{ws}{side}.Y", "N", force[1]))
+            outputs.append((f"{ws}{side}.Fx", "N", y[6]))
+            outputs.append((f"{ws}{side}.Fy", "N", y[7]))  # the lateral creep forces alone, for the wear number T gamma
             # Creepages averaged over the wheel's patches, weighted by their normal forces.
-            outputs += [(f"{ws}{side}.xi", "1", NXI / NSUM), (f"{ws}{side}.eta", "1", NETA / NSUM), (f"{ws}{side}.spin", "1/m", NPHI / NSUM)]
+            outputs += [(f"{ws}{side}.xi", "1", y[9] / nsum), (f"{ws}{side}.eta", "1", y[10] / nsum), (f"{ws}{side}.spin", "1/m", y[11] / nsum)]
             outputs.append((f"{ws}{side}.shift", "m", body.rho[1] - y_r))
             # Where the table is read: the roll moves the wheel's profile sideways at the contact by r0 sin(roll)
             # (the axle centre sits r0 above it), so a wheelset rolled with a cross-level irregularity has its
