@@ -36,10 +36,15 @@ from railsim.model.pinocchio_model import GRAVITY
 CONTACT_DAMPING = 0.33  # s/m, Hunt-Crossley alpha: e = 1 - alpha v gives restitution 0.9 at 0.3 m/s (railsim's assumption)
 U_PER_WHEEL = 4  # lateral, vertical, d lateral/dt, d vertical/dt of the rail under the wheel
 #: Per body, its track frame at the body's arc length: deviation (x, y, z) of the track centre line from the straight
-#: line the vehicle's reference point follows (m), heading (rad) relative to it, cant angle (rad, roll about the
-#: track's x), curvature (1/m), d curvature/ds (1/m^2), d cant angle/ds (rad/m), dz/ds.  All zero on straight track.
+#: line the vehicle's reference point follows (m), the sine and the cosine less one of its heading relative to that
+#: line and of its cant angle (roll about the track's x), curvature (1/m), d curvature/ds (1/m^2), d cant angle/ds
+#: (rad/m), dz/ds.  All zero on straight track.  The angles enter by their sines and cosines, computed once per
+#: sample with the rest of the inputs (railsim.sim.simulation), not at every stage of every step in the compiled
+#: code: 14 sine-cosine pairs of the coach's right-hand side, a quarter of its trigonometry.  cos - 1 (computed as
+#: -2 sin^2(angle/2), without cancellation) keeps u = 0 the straight track.
 SENSOR_INPUTS = 4  # per semi-active loop: noise and keep-flag of its two accelerometers (Layout.sensor)
-FRAME_INPUTS = ("dx", "dy", "dz", "heading", "cant_angle", "curvature", "dcurvature_ds", "dcant_angle_ds", "dz_ds")
+FRAME_INPUTS = ("dx", "dy", "dz", "sin_heading", "cosm1_heading", "sin_cant", "cosm1_cant", "curvature", "dcurvature_ds",
+                "dcant_angle_ds", "dz_ds")
 
 
 @dataclass
@@ -191,8 +196,10 @@ class _TrackFrame:
     and its velocity (R0), angular velocity and acceleration (T axes), the origin's acceleration (T axes)."""
 
     def __init__(self, x_nominal, f, V, ops):
-        self.R = kin.rotation(f["heading"], 0.0, f["cant_angle"], ops=ops)
-        cc, sc = ops.cos(f["cant_angle"]), ops.sin(f["cant_angle"])
+        ch, sh = 1.0 + f["cosm1_heading"], f["sin_heading"]
+        cc, sc = 1.0 + f["cosm1_cant"], f["sin_cant"]
+        # Rz(heading) Rx(cant)
+        self.R = [[ch, -sh * cc, sh * sc], [sh, ch * cc, -ch * sc], [0.0, sc, cc]]
         yaw_rate, cant_rate = V * f["curvature"], V * f["dcant_angle_ds"]
         self.omega = [cant_rate, yaw_rate * sc, yaw_rate * cc]
         yaw_acc = V * V * f["dcurvature_ds"]
@@ -200,7 +207,7 @@ class _TrackFrame:
         centripetal = V * V * f["curvature"]
         self.accel = [0.0, centripetal * cc, -centripetal * sc]
         self.origin = [x_nominal + f["dx"], f["dy"], f["dz"]]
-        self.origin_rate = [V * (ops.cos(f["heading"]) - 1.0), V * ops.sin(f["heading"]), V * f["dz_ds"]]
+        self.origin_rate = [V * f["cosm1_heading"], V * sh, V * f["dz_ds"]]
 
 
 class _BodyState:
@@ -640,7 +647,8 @@ def _contact_wrenches(vehicle, layout, B, u, speed, creep_scale, lut_values, rel
             y_r = u[layout.u(ws, side, 0)]
             z_r = u[layout.u(ws, side, 1)]
             clearance = None  # the smallest vertical gap of the wheel's branches (m): its lift when positive
-            rel_roll = rel_rolls[(w, s_idx)]  # the wheelset's roll less the table's (railsim.contact.table)
+            # the wheelset's roll less the table's (railsim.contact.table), and its sine
+            rel_roll, sin_rel = rel_rolls[(w, s_idx)]
             branches = []
             for k in range(K):
                 f = {name: vals[k * nf + j] for j, name in enumerate(FIELDS)}
@@ -649,7 +657,7 @@ def _contact_wrenches(vehicle, layout, B, u, speed, creep_scale, lut_values, rel
                 # the axle centre.  The axle centre's rise is counted from its nominal height, where the centred
                 # wheelset touches (zero gap); the branch touches where gap + rise < 0.
                 heave = (body.rho[2] - body.body.position[2] + s * tape * ops.sin(body.angles[2]) - z_r
-                         + f["wheel_lateral"] * ops.sin(s * rel_roll))
+                         + s * f["wheel_lateral"] * sin_rel)
                 gap = f["gap"] + heave
                 clearance = gap if clearance is None else ops.fmin(clearance, gap)
                 branches += [gap, f["contact_angle"] + s * rel_roll, f["lateral_offset"], f["rolling_radius"],
@@ -673,7 +681,7 @@ def _contact_wrenches(vehicle, layout, B, u, speed, creep_scale, lut_values, rel
             # Where the table is read: the roll moves the wheel's profile sideways at the contact by r0 sin(roll)
             # (the axle centre sits r0 above it), so a wheelset rolled with a cross-level irregularity has its
             # axle-centre shift off by up to ~1.5 mm from where its wheels touch.  Flange climb is judged on this.
-            outputs.append((f"{ws}{side}.contact_shift", "m", body.rho[1] - y_r + spin_radius[ws] * ops.sin(rel_roll)))
+            outputs.append((f"{ws}{side}.contact_shift", "m", body.rho[1] - y_r + spin_radius[ws] * sin_rel))
             outputs.append((f"{ws}{side}.lift", "m", clearance))
 
 
@@ -787,15 +795,16 @@ def build_equations(vehicle, lut=None, creep: str = "polach", loops: dict | None
     n_pre = max([sl.stop for sl in slots.values()], default=0)
     pre = ca.SX.sym("pre", n_pre)
     nf = len(FIELDS)
-    sizes = [luts[ws].branches * nf + 1 for ws in wheelsets for _ in range(2)]
+    # per wheel: its table's values, the roll relative to the table's and that roll's sine (the look-up's, reused)
+    sizes = [luts[ws].branches * nf + 2 for ws in wheelsets for _ in range(2)]
     lut_in = ca.SX.sym("lut", sum(sizes))
     lut_values, rel_rolls, start = {}, {}, 0
     for w, ws in enumerate(wheelsets):
         for s_idx in range(2):
             width = luts[ws].branches * nf
             lut_values[(w, s_idx)] = [lut_in[start + i] for i in range(width)]
-            rel_rolls[(w, s_idx)] = lut_in[start + width]
-            start += width + 1
+            rel_rolls[(w, s_idx)] = (lut_in[start + width], lut_in[start + width + 1])
+            start += width + 2
 
     # Generalised coordinates and rates of the tree: the spin angle held at zero, its rate Omega + perturbation.
     q_tree = [x[i] for i in range(nq)]
@@ -934,8 +943,9 @@ def build_equations(vehicle, lut=None, creep: str = "polach", loops: dict | None
         for s_idx, (side, _) in enumerate(SIDES):
             shift0 = ca.fmin(ca.fmax(X[layout.q(ws, "y")] - U[layout.u(ws, side, 0)], lo), hi)
             rel = roll - path_rolls[id(t)](shift0)
-            shift = ca.fmin(ca.fmax(shift0 + spin_radius[ws] * ca.sin(rel), lo), hi)
-            pieces += [interps[(id(t), s_idx)](shift), rel]
+            sin_rel = ca.sin(rel)
+            shift = ca.fmin(ca.fmax(shift0 + spin_radius[ws] * sin_rel, lo), hi)
+            pieces += [interps[(id(t), s_idx)](shift), rel, sin_rel]
     L = ca.vertcat(*pieces)
     TH = ca.MX.sym("theta", theta.numel())
     theta0 = np.array(params.values, dtype=float)

@@ -161,7 +161,9 @@ class Simulation:
         dx, dy, dz = g.x - self._origin[0], g.y - self._origin[1], g.z - self._origin[2]
         along = c * dx + h * dy - (s.ravel() - self.scenario.start)
         across = -h * dx + c * dy
-        rows = [along, across, dz, g.heading - self._heading0, g.cant_angle, g.curvature, g.dcurvature_ds, g.dcant_angle_ds, g.dz_ds]
+        heading = g.heading - self._heading0
+        rows = [along, across, dz, np.sin(heading), -2.0 * np.sin(0.5 * heading) ** 2, np.sin(g.cant_angle),
+                -2.0 * np.sin(0.5 * g.cant_angle) ** 2, g.curvature, g.dcurvature_ds, g.dcant_angle_ds, g.dz_ds]
         return np.stack([r.reshape(s.shape) for r in rows], axis=1).reshape(-1, len(t))
 
     def _rails(self, t: np.ndarray) -> np.ndarray:
