@@ -10,13 +10,15 @@ machine even where the absolute times do not (the load average is written next t
   default step and at the earlier default 0.5 ms;
 * the compiled chunk alone (railsim.sim.benchmark.chunk_seconds).
 
-    PYTHONPATH=. python benchmarks/loop_speed.py        # writes benchmarks/loop_speed_results.md
+    PYTHONPATH=. python benchmarks/loop_speed.py        # adds a section at the top of benchmarks/loop_speed_results.md
+    RAILSIM_BENCH_PASSES=5 PYTHONPATH=. python benchmarks/loop_speed.py   # more interleaved passes
 """
 
 from __future__ import annotations
 
 import datetime
 import os
+import statistics
 import subprocess
 import sys
 import tempfile
@@ -26,7 +28,7 @@ from pathlib import Path
 HERE = Path(__file__).resolve().parent
 ROOT = HERE.parent
 SPEED = 250 / 3.6  # m/s
-PASSES = 3
+PASSES = int(os.environ.get("RAILSIM_BENCH_PASSES", "3"))  # interleaved passes (environment: more for a noisy host)
 ENV = {**os.environ, "PYTHONPATH": str(ROOT), "OMP_NUM_THREADS": "1", "OPENBLAS_NUM_THREADS": "1"}
 
 
@@ -139,10 +141,9 @@ def main():
     total, shares = phases()
     loads.append(load())
     lines = [
-        "# Real-time factor of the comfort run",
+        f"## {datetime.datetime.now(datetime.timezone.utc):%Y-%m-%d %H:%M} UTC: `PYTHONPATH=. python benchmarks/loop_speed.py`",
         "",
-        f"{datetime.datetime.now(datetime.timezone.utc):%Y-%m-%d %H:%M} UTC, {machine()}; "
-        "`PYTHONPATH=. python benchmarks/loop_speed.py`.",
+        f"{machine()}.",
         f"Load average (1/5/15 min) before and after each pass: {'; '.join(loads)} - the machine is shared with "
         "other sessions, so the absolute times are pessimistic and noisy; the ratios within a pass are the figures.",
         "",
@@ -157,6 +158,9 @@ def main():
         lines.append(f"| {i} | {passive:.1f} ({303 / passive:.1f}) | {p_cpu:.1f} ({303 / p_cpu:.1f}) | {skyhook:.1f} ({303 / skyhook:.1f}) "
                      f"| {s_cpu:.1f} ({303 / s_cpu:.1f}) | {skyhook / passive:.2f} "
                      f"| {chunk:.1f} | {block:.1f} | {block_05:.1f} | {comp:.1f} | {rhs_us:.1f} |")
+    med = [statistics.median(v) for v in zip(*[(p[0], p[1], s[0], s[1]) for p, s, *_ in rows])]
+    lines.append(f"| median | {med[0]:.1f} ({303 / med[0]:.1f}) | {med[1]:.1f} ({303 / med[1]:.1f}) | {med[2]:.1f} "
+                 f"({303 / med[2]:.1f}) | {med[3]:.1f} ({303 / med[3]:.1f}) | | | | | | |")
     lines += [
         "",
         "The run loops are 30 s of the comfort test in this process (RTF after the set-up: settle, compilation).",
@@ -170,7 +174,10 @@ def main():
         "| --- | --- | --- |",
     ]
     lines += [f"| {label} | {sec:.2f} | {sec / total:.0%} |" for label, sec in shares]
-    (HERE / "loop_speed_results.md").write_text("\n".join(lines) + "\n")
+    # The newest section first, under the title; the earlier ones are kept (the history of the figures).
+    path, title = HERE / "loop_speed_results.md", "# Real-time factor of the comfort run"
+    earlier = path.read_text().split("\n", 1)[1].lstrip("\n") if path.exists() else ""
+    path.write_text("\n".join([title, "", *lines, "", earlier]).rstrip("\n") + "\n")
     print("\n".join(lines))
 
 
