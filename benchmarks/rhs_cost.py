@@ -76,7 +76,9 @@ from railsim.track import load_track
 
 speed, libs, reps = %r, %r, %d
 %sst = build_stepper(eq, pre, dt, n, chunk=200, speed=speed)
-fns = [_Native(lib, "railsim_chunk", st.chunk_fn) for lib in libs]
+import casadi as ca
+# each library with its own input sizes: one whose input layout differs from this tree's is not comparable
+fns = [_Native(lib, "railsim_chunk", ca.external("railsim_chunk", lib)) for lib in libs]
 offsets = dt * (np.repeat(np.arange(n), 3) + np.tile([0.0, 0.5, 1.0], n))
 stage_t = (np.arange(200)[:, None] / 200.0 + offsets[None, :]).ravel()
 U = np.asfortranarray(sim.rail_inputs(stage_t))
@@ -84,6 +86,9 @@ UO = np.asfortranarray(sim.rail_inputs((np.arange(200) + 1) / 200.0))
 c = st.c.copy()
 c[:3] = [speed, 1.0, 1.0]
 X0, Y0 = fns[0](x, U, UO, c)
+if any(f._in_shapes != fns[0]._in_shapes for f in fns):
+    print(json.dumps([{"layout": [list(map(int, sh)) for sh in f._in_shapes]} for f in fns]))
+    sys.exit()
 out = []
 for f in fns:
     X, Y = f(x, U, UO, c)
@@ -171,6 +176,9 @@ def main():
     print("| pass | " + " | ".join(t.name for t in trees) + " | ratio of minima | ratio of medians |")
     print("| --- | " + " | ".join("---" for _ in trees) + " | --- | --- |")
     for i, r in enumerate(inter, 1):
+        if "layout" in r[0]:
+            print(f"| {i} | " + " | ".join(f"inputs {o['layout'][1]}" for o in r) + " | not comparable (the input layouts differ) | |")
+            continue
         cells = [f"{o['min'] * 1e3:.1f} / {o['median'] * 1e3:.1f} (dx {o['dx']:.0e}, dy {o['dy']:.0e})" for o in r]
         print(f"| {i} | " + " | ".join(cells) + f" | {r[-1]['min'] / r[0]['min']:.2f} | {r[-1]['median'] / r[0]['median']:.2f} |")
 

@@ -19,7 +19,7 @@ the signal, stay C1 (and their own second derivatives continuous) where a fade s
 
 Between grid points a tile is the cubic Hermite interpolant of its nodal values and exact slopes: C1, with an
 error of at most (2 pi ds / lambda)^4 / 384 = 6e-5 of the amplitude of the shortest wavelength at
-ds = lambda_min / 16.  Tiles are kept in an LRU cache.
+ds = lambda_min / 16.  Tiles (and the last few tiles' cubics) are kept in LRU caches.
 """
 
 from __future__ import annotations
@@ -73,7 +73,9 @@ class TiledField:
         power = self._bin_power(self._omega, 2.0 * math.pi / self.tile_length)
         self._amplitude = {name: self.scale * np.sqrt(2.0 * p) for name, p in power.items()}
         self._tile = lru_cache(maxsize=cache_tiles)(self._make_tile)
-        self._cubic_cache = lru_cache(maxsize=cache_tiles)(self._cubic)
+        # The cubics of the last few tiles only (1.1 MB each for four components; a simulator reads one or two at a
+        # time, the cross-fade's two): recomputing one from its cached tile is a few vector operations.
+        self._cubic_cache = lru_cache(maxsize=min(cache_tiles, 4))(self._cubic)
 
     def _make_tile(self, k: int) -> np.ndarray:
         """Nodal values and slopes of tile ``k``, shape (components, 2, n + 1); node n repeats node 0 (periodic)."""
