@@ -291,7 +291,7 @@ class Simulation:
             for c0 in range(k_start, n_out, chunk):
                 ks = np.arange(c0, min(c0 + chunk, n_out))
                 t0 = ks / sc.output_rate
-                # Stage times of every step of every block in the chunk, then the output instants.
+                # The distinct stage times of every block in the chunk, then the chunk's end (its last output instant).
                 times = np.concatenate(((t0[:, None] + offsets[None, :-1]).ravel(), [(ks[-1] + 1) / sc.output_rate]))
                 inputs = self.rail_inputs(times)
                 at_outputs = inputs[:, per_sample::per_sample]  # the next block's first stage: the output instant
