@@ -195,7 +195,7 @@ class _TrackFrame:
     """One track frame's motion from its :data:`FRAME_INPUTS` ``f`` at the speed ``V``: rotation R (R0 <- T), origin
     and its velocity (R0), angular velocity and acceleration (T axes), the origin's acceleration (T axes)."""
 
-    def __init__(self, x_nominal, f, V, ops):
+    def __init__(self, x_nominal, f, V):
         ch, sh = 1.0 + f["cosm1_heading"], f["sin_heading"]
         cc, sc = 1.0 + f["cosm1_cant"], f["sin_cant"]
         # Rz(heading) Rx(cant)
@@ -814,7 +814,7 @@ def build_equations(vehicle, lut=None, creep: str = "polach", loops: dict | None
         v_tree[layout.q(ws, "pitch")] = speed / spin_radius[ws] + x[layout.v(ws, "pitch")]
     joint_states = tree.kinematics(q_tree, v_tree, ops=ops)
 
-    track_frames = [_TrackFrame(x0, {k: u[layout.frame(j, k)] for k in FRAME_INPUTS}, speed, ops) for j, x0 in enumerate(frames)]
+    track_frames = [_TrackFrame(x0, {k: u[layout.frame(j, k)] for k in FRAME_INPUTS}, speed) for j, x0 in enumerate(frames)]
     B = {}
     for i, name in enumerate(bodies):
         body = by_name[name]

@@ -1,22 +1,8 @@
-"""Rigid-body kinematics of railsim's body coordinates, written with ``ops`` so it compiles through CasADi.
-
-Rotations R = Rz(yaw) Ry(pitch) Rx(roll) (Pinocchio's ``JointModelSphericalZYX``) and the 3-vector / 3x3 algebra
-of the force elements and the contact.  The bodies' motion itself comes from railsim.model.tree.
+"""The 3-vector / 3x3 algebra of the force elements and the contact, on plain lists, so that it runs on numpy
+values and CasADi symbols alike.  The bodies' rotations and motion come from railsim.model.tree.
 """
 
 from __future__ import annotations
-
-
-def rotation(yaw, pitch, roll, *, ops):
-    """R = Rz(yaw) Ry(pitch) Rx(roll) as a nested 3x3 list."""
-    cy, sy = ops.cos(yaw), ops.sin(yaw)
-    cp, sp = ops.cos(pitch), ops.sin(pitch)
-    cr, sr = ops.cos(roll), ops.sin(roll)
-    return [
-        [cy * cp, cy * sp * sr - sy * cr, cy * sp * cr + sy * sr],
-        [sy * cp, sy * sp * sr + cy * cr, sy * sp * cr - cy * sr],
-        [-sp, cp * sr, cp * cr],
-    ]
 
 
 def matvec(m, v):
