@@ -317,16 +317,17 @@ def _compile(fns, compiler: str, lib: Path) -> str | None:
 # CasADi's generated helpers, rewritten so that gcc inlines them into the right-hand side: in a function of ~20 000
 # instructions gcc's growth limits leave even casadi_sq a call, and fmax/fmin are calls of libm (C99 semantics for
 # NaN, which gcc will not inline without -ffinite-math-only).  The replacements are glibc's results bit for bit:
-# x when x >= y (so of two zeros the first, as glibc 2.36 returns), the other when one is NaN.  Perf of the comfort
+# x when x > y, the other when one is NaN, and y when they are equal (of two zeros the second, as glibc 2.36's
+# call returns: tests/sim/test_compiled_rewrites.py).  Perf of the comfort
 # run before (2026-12-20): libm fmax 1.7 %, casadi_sq 1.8 % of the command.  A helper whose text differs (another
 # CasADi version) is left as it is.
 _INLINE = "static inline __attribute__((always_inline)) "
 _HELPERS = (
     ("casadi_real casadi_sq(casadi_real x) { return x*x;}", _INLINE + "casadi_real casadi_sq(casadi_real x) { return x*x;}"),
     ("casadi_real casadi_fmax(casadi_real x, casadi_real y) {", _INLINE + "casadi_real casadi_fmax(casadi_real x, casadi_real y) {"),
-    ("  return fmax(x, y);", "  return (x >= y || y != y) ? x : y;"),
+    ("  return fmax(x, y);", "  return (x > y || y != y) ? x : y;"),
     ("casadi_real casadi_fmin(casadi_real x, casadi_real y) {", _INLINE + "casadi_real casadi_fmin(casadi_real x, casadi_real y) {"),
-    ("  return fmin(x, y);", "  return (x <= y || y != y) ? x : y;"),
+    ("  return fmin(x, y);", "  return (x < y || y != y) ? x : y;"),
     ("casadi_real casadi_fabs(casadi_real x) {", _INLINE + "casadi_real casadi_fabs(casadi_real x) {"),
 )
 
